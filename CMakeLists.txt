@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(irslam VERSION 0.1.0 LANGUAGES C CXX)
+
+# irslam: a physics-grounded simulation testbed for Scenario Based SLAM with two IR range
+# finders. Module targets and their allowed dependencies (SPEC §2):
+#   irslam::core    header-only value types, no dependency
+#   irslam::worlds  core, nlohmann-json, Boost.Geometry
+#   irslam::engine  worlds, Box2D
+#   irslam::slam    core, Eigen — never Box2D, JSON or OpenGL
+#   irslam::render  worlds, OSMesa, stb
+#   apps/irslam     wires engine → slam → render, owns files and flags
+
+option(IRSLAM_BUILD_TESTS "Build the gtest suite" ON)
+option(IRSLAM_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(IRSLAM_BUILD_EXAMPLES "Build the examples" ON)
+option(IRSLAM_CHECK_INVARIANTS "Costly invariant checks (covariance symmetric PSD)" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(IrslamWarnings)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(box2d REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(worlds)
+add_subdirectory(engine)
+add_subdirectory(slam)
+add_subdirectory(render)
+add_subdirectory(apps)
+
+if(IRSLAM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(IRSLAM_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+if(IRSLAM_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()

@@ -1,0 +1,29 @@
+# irslam: the two set-up commands of the README.
+#   make demo   install what is missing, build (Release, build/), run the default scenario into out/demo/
+#   make test   the same set-up, then the whole test suite
+JOBS ?= 2
+BUILD ?= build
+DEMO_WORLD ?= worlds/rectangle.json
+
+.PHONY: setup configure build demo test bench docs clean
+
+setup:
+	@bash scripts/setup.sh
+
+configure: setup
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
+
+build: configure
+	@cmake --build $(BUILD) -j$(JOBS)
+
+demo: build
+	@$(BUILD)/apps/irslam run $(DEMO_WORLD) --seed 1 --duration 600 --out out/demo
+
+test: build
+	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+
+bench: build
+	@bash scripts/bench.sh $(BUILD)
+
+clean:
+	@rm -rf $(BUILD)

@@ -1,0 +1,18 @@
+# Target-scoped warnings for irslam's own code (no global flags).
+function(irslam_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+endfunction()
+
+# Adds a gtest executable and registers its tests with CTest.
+#   irslam_test(NAME name SOURCES a.cc b.cc LIBS irslam::engine)
+include(GoogleTest)
+function(irslam_test)
+  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${T_NAME} PRIVATE
+    IRSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    IRSLAM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  irslam_warnings(${T_NAME})
+  gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()

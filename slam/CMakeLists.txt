@@ -1,0 +1,8 @@
+# slam: Eigen only (SPEC §2). It never sees Box2D, JSON or OpenGL.
+add_library(irslam_slam
+  slam.cc
+)
+add_library(irslam::slam ALIAS irslam_slam)
+target_link_libraries(irslam_slam PUBLIC irslam::core Eigen3::Eigen)
+target_compile_features(irslam_slam PUBLIC cxx_std_20)
+irslam_warnings(irslam_slam)
