@@ -7,3 +7,5 @@ target_link_libraries(irslam_worlds
   PRIVATE nlohmann_json::nlohmann_json Boost::headers)
 target_compile_features(irslam_worlds PUBLIC cxx_std_20)
 irslam_warnings(irslam_worlds)
+# World authoring (importers, generator, lint) lives in its own list.
+include(${CMAKE_CURRENT_SOURCE_DIR}/authoring.cmake OPTIONAL)
