@@ -1,0 +1,58 @@
+#include "slam/motion_model.h"
+
+#include <cmath>
+
+#include "core/angle.h"
+
+namespace irslam::slam {
+
+OdometryIncrement IncrementFromCounts(double counts_left, double counts_right,
+                                      const RobotModel& robot) {
+  const double k = robot.metres_per_count();
+  const double travel_left_m = k * counts_left;
+  const double travel_right_m = k * counts_right;
+  return {0.5 * (travel_left_m + travel_right_m),
+          (travel_right_m - travel_left_m) / robot.wheel_base_m};
+}
+
+Eigen::Vector3d PropagatePose(const Eigen::Vector3d& pose, double counts_left,
+                              double counts_right, const RobotModel& robot) {
+  const OdometryIncrement d = IncrementFromCounts(counts_left, counts_right, robot);
+  const double a = pose(2) + 0.5 * d.dtheta_rad;
+  return {pose(0) + d.ds_m * std::cos(a), pose(1) + d.ds_m * std::sin(a),
+          WrapAngle(pose(2) + d.dtheta_rad)};
+}
+
+Eigen::Matrix3d MotionJacobianPose(const Eigen::Vector3d& pose, double counts_left,
+                                   double counts_right, const RobotModel& robot) {
+  const OdometryIncrement d = IncrementFromCounts(counts_left, counts_right, robot);
+  const double a = pose(2) + 0.5 * d.dtheta_rad;
+  Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+  F(0, 2) = -d.ds_m * std::sin(a);
+  F(1, 2) = d.ds_m * std::cos(a);
+  return F;
+}
+
+Eigen::Matrix<double, 3, 2> MotionJacobianCounts(const Eigen::Vector3d& pose,
+                                                 double counts_left, double counts_right,
+                                                 const RobotModel& robot) {
+  const OdometryIncrement d = IncrementFromCounts(counts_left, counts_right, robot);
+  const double a = pose(2) + 0.5 * d.dtheta_rad;
+  const double k = robot.metres_per_count();
+  const double b = robot.wheel_base_m;
+  const double c = std::cos(a), s = std::sin(a);
+  Eigen::Matrix<double, 3, 2> G;
+  G << 0.5 * k * c + d.ds_m * s * k / (2.0 * b), 0.5 * k * c - d.ds_m * s * k / (2.0 * b),
+      0.5 * k * s - d.ds_m * c * k / (2.0 * b), 0.5 * k * s + d.ds_m * c * k / (2.0 * b),
+      -k / b, k / b;
+  return G;
+}
+
+Eigen::Matrix2d OdometryCovariance(double counts_left, double counts_right,
+                                   const OdometryNoise& noise) {
+  const double sigma_left = noise.a_u * std::abs(counts_left) + noise.b_u;
+  const double sigma_right = noise.a_u * std::abs(counts_right) + noise.b_u;
+  return Eigen::Vector2d(sigma_left * sigma_left, sigma_right * sigma_right).asDiagonal();
+}
+
+}  // namespace irslam::slam

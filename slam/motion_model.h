@@ -1,0 +1,50 @@
+// The odometric motion model of a differential-drive robot (SPEC §5.1, thesis eq. 4–11):
+// pose propagation from encoder counts, its Jacobians and the encoder noise covariance.
+//
+//   Θ_{L,R} = 2π r u_{L,R} / C,   Δs = (Θ_L + Θ_R)/2,   Δθ = (Θ_R − Θ_L)/b
+//   x' = x + Δs cos(θ + Δθ/2)
+//   y' = y + Δs sin(θ + Δθ/2)
+//   θ' = θ + Δθ                                  (wrapped to (−π, π])
+//
+//   F_x = ∂f/∂x = [[1, 0, −Δs sin(θ+Δθ/2)], [0, 1, Δs cos(θ+Δθ/2)], [0, 0, 1]]
+//   F_u = ∂f/∂(u_L, u_R), with k = 2πr/C:
+//     ∂x'/∂u_L = k/2 cos a + Δs sin a · k/(2b),   ∂x'/∂u_R = k/2 cos a − Δs sin a · k/(2b)
+//     ∂y'/∂u_L = k/2 sin a − Δs cos a · k/(2b),   ∂y'/∂u_R = k/2 sin a + Δs cos a · k/(2b)
+//     ∂θ'/∂u_L = −k/b,                            ∂θ'/∂u_R = k/b          (a = θ + Δθ/2)
+//   Q = diag(σ_uL², σ_uR²),  σ_u = a_u |u| + b_u.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "slam/robot_model.h"
+
+namespace irslam::slam {
+
+// Travel of the robot centre and heading change in one interval.
+struct OdometryIncrement {
+  double ds_m{0.0};
+  double dtheta_rad{0.0};
+};
+
+OdometryIncrement IncrementFromCounts(double counts_left, double counts_right,
+                                      const RobotModel& robot);
+
+// f(x, u): the pose (x, y, θ) after counts (u_L, u_R). Counts are real-valued so that the
+// Jacobian can be checked by finite differences and truth can be simulated off-grid.
+Eigen::Vector3d PropagatePose(const Eigen::Vector3d& pose, double counts_left,
+                              double counts_right, const RobotModel& robot);
+
+// F_x = ∂f/∂x at (pose, u).
+Eigen::Matrix3d MotionJacobianPose(const Eigen::Vector3d& pose, double counts_left,
+                                   double counts_right, const RobotModel& robot);
+
+// F_u = ∂f/∂u at (pose, u).
+Eigen::Matrix<double, 3, 2> MotionJacobianCounts(const Eigen::Vector3d& pose,
+                                                 double counts_left, double counts_right,
+                                                 const RobotModel& robot);
+
+// Q = diag(σ_uL², σ_uR²) in counts².
+Eigen::Matrix2d OdometryCovariance(double counts_left, double counts_right,
+                                   const OdometryNoise& noise);
+
+}  // namespace irslam::slam

@@ -1,0 +1,54 @@
+// What the estimator knows about the robot: wheel geometry, encoder resolution, IR sensor
+// mounts and noise, and the odometric noise model (the estimator's belief, not the truth).
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include "core/angle.h"
+#include "core/pose2.h"
+
+namespace irslam::slam {
+
+// One IR range finder as the estimator models it.
+//   z = d + w,  w ~ N(0, (noise_rel · d)²),  valid for min_range_m ≤ z ≤ max_range_m.
+struct SensorModel {
+  Pose2 robot_from_sensor{};  // mount position s_i and beam heading ψ_i in the robot frame
+  double min_range_m{0.10};   // below this the real sensor's output is ambiguous
+  double max_range_m{0.80};   // no return beyond this
+  double noise_rel{0.10};     // σ = noise_rel · distance
+};
+
+// The SPEC §4 default mounts on the rim (radius 0.17 m), right side, for right-hand wall
+// following: ψ = −90° at (0, −0.17) and ψ = −45° at 0.17·(cos −45°, sin −45°).
+inline std::vector<SensorModel> DefaultIrSensors() {
+  const double rim_m = 0.17;
+  const double front_rad = DegToRad(-45.0);
+  return {
+      SensorModel{Pose2{0.0, -rim_m, DegToRad(-90.0)}},
+      SensorModel{Pose2{rim_m * std::cos(front_rad), rim_m * std::sin(front_rad), front_rad}},
+  };
+}
+
+// Differential drive: wheel travel Θ = 2π r u / C per wheel for u encoder counts.
+struct RobotModel {
+  double wheel_radius_m{0.036};  // r
+  double wheel_base_m{0.235};    // b, distance between the wheel contact points
+  double counts_per_rev{508.8};  // C, encoder counts per wheel revolution
+  std::vector<SensorModel> sensors = DefaultIrSensors();
+
+  // Metres of wheel travel per encoder count, 2π r / C (≈ 0.444 mm by default).
+  double metres_per_count() const { return 2.0 * kPi * wheel_radius_m / counts_per_rev; }
+};
+
+// Odometric noise: each wheel's count u of one interval carries independent Gaussian error
+//   σ_u = a_u · |u| + b_u   [counts],   Q = diag(σ_uL², σ_uR²)   (SPEC §5.1).
+// PROVISIONAL defaults until calibrated against the simulator's slip: 5 % of the counts
+// (carpet-class slip and wheel-radius error of a small vacuum robot) plus 0.3 counts for the
+// encoder's quantisation (1/√12 ≈ 0.29 counts).
+struct OdometryNoise {
+  double a_u{0.05};  // relative part, dimensionless
+  double b_u{0.3};   // absolute part, counts
+};
+
+}  // namespace irslam::slam

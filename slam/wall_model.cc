@@ -1,0 +1,31 @@
+#include "slam/wall_model.h"
+
+#include <cmath>
+
+namespace irslam::slam {
+
+double WallSignedDistance(const Eigen::Vector2d& wall, Vec2 p) {
+  return -std::sin(wall(1)) * p.x + std::cos(wall(1)) * p.y - wall(0);
+}
+
+RangePrediction PredictWallRange(const Eigen::Vector3d& pose, const Eigen::Vector2d& wall,
+                                 const SensorModel& sensor, double max_incidence_rad) {
+  const BeamRay ray = MakeBeamRay(pose, sensor);
+  const double r = wall(0), phi = wall(1);
+  const Vec2 n{-std::sin(phi), std::cos(phi)};
+  const Vec2 u{std::cos(phi), std::sin(phi)};
+  const double D = std::sin(ray.beam_rad - phi);
+  const double C = std::cos(ray.beam_rad - phi);
+  RangePrediction out;
+  const double signed_distance = Dot(n, ray.origin) - r;
+  if (std::abs(D) < 1e-9) return out;
+  out.range_m = (r - Dot(n, ray.origin)) / D;
+  const double z = out.range_m;
+  out.H_pose << -n.x / D, -n.y / D, (-Dot(n, ray.dorigin_dtheta) - z * C) / D;
+  out.H_feature << 1.0 / D, (Dot(u, ray.origin) + z * C) / D, 0.0;
+  out.valid = std::abs(D) >= std::cos(max_incidence_rad) && z > 0.0 && signed_distance > 0.0;
+  out.along_m = Dot(u, ray.origin + z * UnitVector(ray.beam_rad));
+  return out;
+}
+
+}  // namespace irslam::slam
