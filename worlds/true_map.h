@@ -61,6 +61,11 @@ std::vector<SolidPolygon> ComputeSolid(const World& world);
 // Throws WorldError when the start lies in solid or the free space is not closed.
 TrueMap ComputeTrueMap(const World& world);
 
+// The geometric rules of SPEC §7 that need the solid: the start lies in free space, the
+// robot body (a circle of robot.radius_m) overlaps no wall or obstacle, and the free space
+// around the start is closed. Throws WorldError ("FILE: /start: expected …, got …").
+void ValidateWorldGeometry(const World& world);
+
 // Index of the true wall nearest to point p within tolerance_m, or −1.
 int NearestTrueWall(const TrueMap& map, Vec2 p, double tolerance_m = 0.02);
 
