@@ -65,6 +65,8 @@ class Estimator {
   virtual Eigen::Matrix3d pose_covariance() const = 0;
   virtual std::vector<MapFeature> map() const = 0;
   virtual EstimatorCounters counters() const { return {}; }
+  // Live association hypotheses (1 for a single filter, more in scenario mode).
+  virtual int hypotheses() const { return 1; }
 };
 
 struct EstimatorDef {

@@ -35,7 +35,8 @@ struct RobotModel {
   double wheel_radius_m{0.036};  // r
   double wheel_base_m{0.235};    // b, distance between the wheel contact points
   double counts_per_rev{508.8};  // C, encoder counts per wheel revolution
-  std::vector<SensorModel> sensors = DefaultIrSensors();
+  std::vector<SensorModel> sensors;  // empty by default: fill from the robot definition or
+                                     // DefaultIrSensors()
 
   // Metres of wheel travel per encoder count, 2π r / C (≈ 0.444 mm by default).
   double metres_per_count() const { return 2.0 * kPi * wheel_radius_m / counts_per_rev; }
