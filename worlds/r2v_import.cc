@@ -509,7 +509,7 @@ R2vPlan ParseR2vPlan(const std::string& text, const std::string& source_name) {
       if (tab == std::string_view::npos) break;
       rest.remove_prefix(tab + 1);
     }
-    if (fields.size() == 8 && fields.back().empty()) fields.pop_back();  // trailing tab
+    if (line.back() == '\t') fields.pop_back();  // the trailing tab ends the last field
     const std::string where = source_name + ":" + std::to_string(line_no) + ": ";
     if (fields.size() != 7) {
       throw WorldError(where + "expected 7 tab-separated fields 'x1 y1 x2 y2 category aux1 "

@@ -1,0 +1,5 @@
+# World authoring tests: R2V importer, apartment generator, geometry lint.
+irslam_test(NAME authoring_test
+  SOURCES
+    ${CMAKE_CURRENT_LIST_DIR}/r2v_import_test.cc
+  LIBS irslam::worlds)
