@@ -174,10 +174,11 @@ std::vector<ConvexPolygon> WallPieces(const worlds::WallDef& wall) {
     const std::size_t in = (v + segments - 1) % segments, out_seg = v % segments;
     const Vec2 n1 = normal(in), n2 = normal(out_seg), p = pts[v];
     std::vector<Vec2> joint = {p + n1 * h, p - n1 * h, p + n2 * h, p - n2 * h};
-    // Miter points: where the offset lines of both segments meet, on both sides. Beyond a
-    // 135° turn the miter grows long and the joint is left bevelled.
-    const double cos_between = Dot(n1, n2);
-    if (1.0 + cos_between > 0.3) {
+    // Miter points: where the offset lines of both segments meet, on both sides (the inner
+    // one lies inside both boxes). Beyond a 120° turn the miter tip would reach more than
+    // 2 half-thicknesses out and the joint is left bevelled, as in worlds::ComputeSolid.
+    const double cos_between = Dot(n1, n2);  // cos(turn)
+    if (1.0 + cos_between >= 0.5 - 1e-12) {
       const Vec2 miter = (n1 + n2) * (h / (1.0 + cos_between));
       joint.push_back(p + miter);
       joint.push_back(p - miter);
