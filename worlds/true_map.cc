@@ -35,6 +35,10 @@ constexpr int kCircleSides = 32;
 // 1/cos(θ/2) half-thicknesses out: 2 at 120°).
 constexpr double kMaxMitreTurn_rad = 2.0 * kPi / 3.0;
 
+std::string FileOf(const World& world) {
+  return world.source_path.empty() ? world.name : world.source_path;
+}
+
 BPoint ToB(Vec2 p) { return {p.x, p.y}; }
 double Snap(double v) { return std::round(v / kSnapGrid_m) * kSnapGrid_m + 0.0; }
 Vec2 FromB(const BPoint& p) { return {Snap(p.x()), Snap(p.y())}; }
@@ -89,14 +93,26 @@ BPolygon CirclePolygon(Vec2 center, double radius_m) {
   return MakePolygon(points);
 }
 
-BMulti Union(const std::vector<BPolygon>& pieces) {
-  BMulti acc;
-  for (const BPolygon& piece : pieces) {
-    BMulti out;
-    bg::union_(acc, piece, out);
-    acc = std::move(out);
+// Balanced pairwise union (O(n log n) merges instead of growing one polygon n times).
+BMulti Union(const std::vector<BPolygon>& pieces, const std::string& file) {
+  std::vector<BMulti> level;
+  for (const BPolygon& piece : pieces) level.push_back(BMulti{piece});
+  try {
+    while (level.size() > 1) {
+      std::vector<BMulti> next;
+      for (std::size_t i = 0; i + 1 < level.size(); i += 2) {
+        BMulti out;
+        bg::union_(level[i], level[i + 1], out);
+        next.push_back(std::move(out));
+      }
+      if (level.size() % 2 == 1) next.push_back(std::move(level.back()));
+      level = std::move(next);
+    }
+  } catch (const bg::exception& e) {
+    throw WorldError(file + ": /walls: expected wall and obstacle geometry Boost.Geometry can unite, got " +
+                     "a degenerate configuration (" + e.what() + ")");
   }
-  return acc;
+  return level.empty() ? BMulti{} : level.front();
 }
 
 // Solid the true map is made of: walls and polygon obstacles. Circles are clutter that the
@@ -110,11 +126,7 @@ BMulti MapSolid(const World& world) {
   for (const ObstacleDef& obstacle : world.obstacles) {
     if (!obstacle.is_circle()) pieces.push_back(MakePolygon(obstacle.polygon));
   }
-  return Union(pieces);
-}
-
-std::string FileOf(const World& world) {
-  return world.source_path.empty() ? world.name : world.source_path;
+  return Union(pieces, FileOf(world));
 }
 
 std::string FormatPoint(Vec2 p) {
@@ -158,6 +170,22 @@ std::vector<Vec2> CleanRing(const BRing& ring, bool reverse) {
   return points;
 }
 
+// Crossing-number point-in-ring test, independent of the ring's orientation. Callers only
+// ask about points that are not on the ring (the start is off the solid; rings of a union
+// are disjoint).
+bool InsideRing(const BRing& ring, const BPoint& q) {
+  bool inside = false;
+  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+    const BPoint& a = ring[i];
+    const BPoint& b = ring[j];
+    if ((a.y() > q.y()) != (b.y() > q.y()) &&
+        q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x()) {
+      inside = !inside;
+    }
+  }
+  return inside;
+}
+
 // The free-space face around the start: its boundary loops, each oriented with free
 // space on the left (outer loop counter-clockwise, island loops clockwise).
 std::vector<std::vector<Vec2>> FreeFaceLoops(const World& world, const BMulti& solid) {
@@ -172,10 +200,8 @@ std::vector<std::vector<Vec2>> FreeFaceLoops(const World& world, const BMulti& s
   double best_area = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < solid.size(); ++i) {
     for (std::size_t k = 0; k < solid[i].inners().size(); ++k) {
-      BPolygon hole;
-      hole.outer() = solid[i].inners()[k];
-      bg::correct(hole);
-      if (!bg::within(start, hole)) continue;
+      const BRing& hole = solid[i].inners()[k];
+      if (!InsideRing(hole, start)) continue;
       const double area = std::abs(bg::area(hole));
       if (area < best_area) {
         best_area = area;
@@ -189,9 +215,7 @@ std::vector<std::vector<Vec2>> FreeFaceLoops(const World& world, const BMulti& s
                      FormatPoint(world.start.translation()) +
                      ", got an open free space (the robot could leave the world)");
   }
-  BPolygon face_outer;
-  face_outer.outer() = solid[owner].inners()[hole_index];
-  bg::correct(face_outer);
+  const BRing& face_outer = solid[owner].inners()[hole_index];
 
   std::vector<std::vector<Vec2>> loops;
   // A hole ring runs clockwise; reversed it has the free space on its left.
@@ -200,7 +224,7 @@ std::vector<std::vector<Vec2>> FreeFaceLoops(const World& world, const BMulti& s
   // Islands: solid pieces inside the face's outer ring that no other such piece encloses.
   std::vector<std::size_t> inside;
   for (std::size_t i = 0; i < solid.size(); ++i) {
-    if (static_cast<int>(i) != owner && bg::within(solid[i].outer().front(), face_outer)) inside.push_back(i);
+    if (static_cast<int>(i) != owner && InsideRing(face_outer, solid[i].outer().front())) inside.push_back(i);
   }
   std::vector<std::vector<Vec2>> islands;
   for (std::size_t i : inside) {
@@ -208,10 +232,7 @@ std::vector<std::vector<Vec2>> FreeFaceLoops(const World& world, const BMulti& s
     for (std::size_t j : inside) {
       if (i == j) continue;
       for (const BRing& hole_ring : solid[j].inners()) {
-        BPolygon hole;
-        hole.outer() = hole_ring;
-        bg::correct(hole);
-        if (bg::within(solid[i].outer().front(), hole)) nested = true;
+        if (InsideRing(hole_ring, solid[i].outer().front())) nested = true;
       }
     }
     // An outer ring runs counter-clockwise around solid; reversed, free space is on its left.
@@ -251,7 +272,7 @@ std::vector<SolidPolygon> ComputeSolid(const World& world) {
                                           : MakePolygon(obstacle.polygon));
   }
   std::vector<SolidPolygon> solid;
-  for (const BPolygon& polygon : Union(pieces)) solid.push_back(ToSolidPolygon(polygon));
+  for (const BPolygon& polygon : Union(pieces, FileOf(world))) solid.push_back(ToSolidPolygon(polygon));
   return solid;
 }
 
@@ -278,6 +299,7 @@ TrueMap ComputeTrueMap(const World& world) {
       const TrueWall& out = map.walls[first + i];
       TrueCorner corner;
       corner.index = static_cast<int>(map.corners.size());
+      corner.loop = static_cast<int>(loop);
       corner.p = ring[i];
       corner.wall_in = in.index;
       corner.wall_out = out.index;

@@ -26,6 +26,7 @@ struct TrueWall {
 // A true corner: a boundary vertex where wall `wall_in` ends and `wall_out` begins.
 struct TrueCorner {
   int index{0};
+  int loop{0};            // boundary ring, as TrueWall::loop
   Vec2 p;                 // vertex, m
   int wall_in{0};         // index of the edge arriving at p
   int wall_out{0};        // index of the edge leaving p
