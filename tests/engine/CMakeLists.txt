@@ -1,3 +1,3 @@
 irslam_test(NAME engine_test
-  SOURCES kinematics_test.cc slip_test.cc
+  SOURCES ir_sensor_test.cc kinematics_test.cc slip_test.cc
   LIBS irslam::engine)
