@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "core/angle.h"
+#include "worlds/world_error.h"
 #include "worlds/world_loader.h"
 
 namespace irslam::worlds {
@@ -243,6 +244,46 @@ TEST(TrueMapTest, TwoRoomsShareOneLoopThroughTheDoorway) {
   EXPECT_EQ(convex, 4);  // the two door posts' ends
   // The doorway: between the posts' ends at y = 1.5 and y = 2.4.
   EXPECT_NEAR(map.corners[8].p.y - map.corners[3].p.y, 0.9, kTol);
+}
+
+TEST(TrueMapTest, MergesCollinearConsecutiveEdges) {
+  // The bottom wall given in three collinear pieces and the left one in two: still four walls.
+  World world;
+  world.name = "pieces";
+  world.walls.push_back({{{-0.05, -0.05}, {1.0, -0.05}, {2.5, -0.05}, {4.05, -0.05}, {4.05, 3.05},
+                          {-0.05, 3.05}, {-0.05, 1.0}},
+                         true, 0.1});
+  world.start = {1.0, 1.0, 0.0};
+  const TrueMap map = ComputeTrueMap(world);
+  ASSERT_EQ(map.walls.size(), 4u);
+  ExpectLoop(map, 0, 0,
+             {{{0, 0}, true, true, 0.0},
+              {{4, 0}, true, true, kHalfPi},
+              {{4, 3}, true, true, kPi},
+              {{0, 3}, true, true, -kHalfPi}});
+}
+
+TEST(TrueMapTest, RobotBodyMayTouchButNotOverlapAWall) {
+  // Rectangle free space x ≥ 0: a start at x = R has clearance exactly R (accepted), at
+  // x = R − 1 mm the body overlaps the wall by 1 mm (rejected).
+  World world = Shipped("rectangle");
+  world.start = {world.robot.radius_m, 1.5, 0.0};
+  EXPECT_NO_THROW(ValidateWorldGeometry(world));
+  world.start.x = world.robot.radius_m - 0.001;
+  EXPECT_THROW(ValidateWorldGeometry(world), WorldError);
+}
+
+TEST(TrueMapTest, CircleClutterIsSolidForTheStartButNotPartOfTheMap) {
+  World world = Shipped("rectangle");
+  ObstacleDef leg;
+  leg.circle_center = Vec2{2.0, 1.5};
+  leg.circle_radius_m = 0.03;
+  world.obstacles.push_back(leg);
+  EXPECT_EQ(ComputeTrueMap(world).walls.size(), 4u);
+  world.start = {2.0 + 0.03 + 0.1, 1.5, 0.0};  // 0.1 m from the leg, robot radius 0.17 m
+  EXPECT_THROW(ValidateWorldGeometry(world), WorldError);
+  world.start.x = 2.0 + 0.03 + 0.2;
+  EXPECT_NO_THROW(ValidateWorldGeometry(world));
 }
 
 }  // namespace
