@@ -3,6 +3,7 @@
 // checked against hand-computed answers for the shipped L-room and furniture room.
 #include "worlds/true_map.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -284,6 +285,70 @@ TEST(TrueMapTest, CircleClutterIsSolidForTheStartButNotPartOfTheMap) {
   EXPECT_THROW(ValidateWorldGeometry(world), WorldError);
   world.start.x = 2.0 + 0.03 + 0.2;
   EXPECT_NO_THROW(ValidateWorldGeometry(world));
+}
+
+// Distance between closed segments [a0, a1] and [b0, b1] that do not cross, with the
+// closest points; found by projecting each endpoint onto the other segment.
+struct Closest {
+  double distance_m;
+  Vec2 on_a, on_b;
+};
+Closest SegmentDistance(Vec2 a0, Vec2 a1, Vec2 b0, Vec2 b1) {
+  auto project = [](Vec2 p, Vec2 s0, Vec2 s1) {
+    const Vec2 d = s1 - s0;
+    const double t = std::clamp(Dot(p - s0, d) / Dot(d, d), 0.0, 1.0);
+    return s0 + t * d;
+  };
+  Closest best{1e300, {}, {}};
+  auto consider = [&](Vec2 p, Vec2 q) {
+    if (Distance(p, q) < best.distance_m) best = {Distance(p, q), p, q};
+  };
+  consider(a0, project(a0, b0, b1));
+  consider(a1, project(a1, b0, b1));
+  consider(project(b0, a0, a1), b0);
+  consider(project(b1, a0, a1), b1);
+  return best;
+}
+
+TEST(TrueMapTest, ShippedWorldsLeaveHalfAMetreForAWallFollowingRobot) {
+  // A 0.34 m robot following a wall needs room: walls that face each other across free space
+  // (each one's free side towards the other) are ≥ 0.5 m apart, and so are clutter circles
+  // from walls and from each other.
+  constexpr double kMinGap_m = 0.5;
+  for (const char* name : {"rectangle", "l_room", "furniture_room", "two_rooms", "wet_patch"}) {
+    SCOPED_TRACE(name);
+    const World world = Shipped(name);
+    const TrueMap map = ComputeTrueMap(world);
+    for (const TrueWall& wi : map.walls) {
+      for (const TrueWall& wj : map.walls) {
+        if (wj.index <= wi.index) continue;
+        const bool adjacent = wi.b == wj.a || wj.b == wi.a;
+        if (adjacent) continue;
+        const Closest c = SegmentDistance(wi.a, wi.b, wj.a, wj.b);
+        const Vec2 ni{-std::sin(wi.phi_rad), std::cos(wi.phi_rad)};
+        const Vec2 nj{-std::sin(wj.phi_rad), std::cos(wj.phi_rad)};
+        const bool facing = Dot(ni, c.on_b - c.on_a) > 1e-9 && Dot(nj, c.on_a - c.on_b) > 1e-9;
+        if (facing) {
+          EXPECT_GE(c.distance_m, kMinGap_m) << "walls " << wi.index << " and " << wj.index;
+        }
+      }
+    }
+    std::vector<const ObstacleDef*> circles;
+    for (const ObstacleDef& o : world.obstacles) {
+      if (o.is_circle()) circles.push_back(&o);
+    }
+    for (std::size_t i = 0; i < circles.size(); ++i) {
+      const Vec2 ci = *circles[i]->circle_center;
+      for (const TrueWall& w : map.walls) {
+        EXPECT_GE(SegmentDistance(ci, ci, w.a, w.b).distance_m - circles[i]->circle_radius_m, kMinGap_m);
+      }
+      for (std::size_t j = i + 1; j < circles.size(); ++j) {
+        EXPECT_GE(Distance(ci, *circles[j]->circle_center) - circles[i]->circle_radius_m -
+                      circles[j]->circle_radius_m,
+                  kMinGap_m);
+      }
+    }
+  }
 }
 
 }  // namespace
