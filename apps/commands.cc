@@ -1,0 +1,101 @@
+#include "apps/commands.h"
+
+namespace irslam::app {
+namespace {
+
+void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
+  sub->add_option("WORLD", o.world_path, "World file (worlds/*.json)")->required();
+  sub->add_option("--seed", o.seed, "Run seed: every random stream derives from it")
+      ->capture_default_str();
+  sub->add_option("--duration", o.duration_s, "Simulated seconds")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_option("--physics-rate", o.physics_rate_hz, "Physics steps per second")
+      ->check(CLI::Range(50.0, 2000.0))->capture_default_str();
+  sub->add_option("--controller", o.controller, "wall-follow | bounce | script")
+      ->check(CLI::IsMember({"wall-follow", "bounce", "script"}))->capture_default_str();
+  sub->add_option("--script", o.script_path,
+                  "Script for --controller script: JSON list of {\"drive_m\"|\"turn_deg\"|\"wait_s\": value}");
+  sub->add_option("--follow-distance", o.follow_distance_m, "Wall-following distance (m)")
+      ->check(CLI::Range(0.12, 0.6))->capture_default_str();
+  sub->add_option("--speed", o.speed_m_s, "Cruise speed (m/s)")
+      ->check(CLI::Range(0.02, 0.3))->capture_default_str();
+  sub->add_option("--estimator", o.estimator, "none | ekf | fej")
+      ->check(CLI::IsMember({"none", "ekf", "fej"}))->capture_default_str();
+  sub->add_option("--association", o.association, "oracle | scenario")
+      ->check(CLI::IsMember({"oracle", "scenario"}))->capture_default_str();
+  sub->add_option("--out", o.out_dir, "Output directory")->capture_default_str();
+  sub->add_flag("--overwrite", o.overwrite, "Replace outputs that already exist");
+  sub->add_flag("-q,--quiet", o.quiet, "No progress bar and no summary line");
+  if (!with_outputs) return;
+  sub->add_option("--png", o.png_path, "Write the final frame to this PNG");
+  sub->add_option("--frames", o.frames_dir, "Write numbered PNG frames into this directory");
+  sub->add_option("--video", o.video_path, "Write a video (.mp4 H.264 or .gif) with ffmpeg");
+  sub->add_option("--fps", o.fps, "Video frames per second")
+      ->check(CLI::Range(1.0, 120.0))->capture_default_str();
+  sub->add_option("--speedup", o.speedup, "Simulated seconds per video second")
+      ->check(CLI::Range(0.1, 1000.0))->capture_default_str();
+  sub->add_option("--width", o.width, "Frame width (px)")->check(CLI::Range(64, 7680))->capture_default_str();
+  sub->add_option("--height", o.height, "Frame height (px)")->check(CLI::Range(64, 4320))->capture_default_str();
+}
+
+}  // namespace
+
+void RegisterCommands(CLI::App& cli, CommandSet& c) {
+  CLI::App* run = cli.add_subcommand("run", "Run a robot in a world headless; write metrics, trajectory, map, pictures");
+  AddRunOptions(run, c.run, /*with_outputs=*/true);
+  run->callback([&c] { c.chosen = [&c] { return RunCommand(c.run); }; });
+
+  CLI::App* validate = cli.add_subcommand("validate", "Validate world files: exit 0 when all are valid, 2 otherwise");
+  validate->add_option("FILES", c.validate.paths, "World files")->required();
+  validate->add_flag("--strict", c.validate.warnings_as_errors, "Treat geometry warnings as errors");
+  validate->callback([&c] { c.chosen = [&c] { return ValidateCommand(c.validate); }; });
+
+  CLI::App* render = cli.add_subcommand("render", "Preview a world as a PNG: true map, corner types, patches, start");
+  render->add_option("WORLD", c.render.world_path, "World file")->required();
+  render->add_option("-o,--output", c.render.out_path, "PNG file to write")->required();
+  render->add_option("--width", c.render.width, "Width (px)")->check(CLI::Range(64, 7680))->capture_default_str();
+  render->add_option("--height", c.render.height, "Height (px)")->check(CLI::Range(64, 4320))->capture_default_str();
+  render->add_flag("--overwrite", c.render.overwrite, "Replace the PNG if it exists");
+  render->callback([&c] { c.chosen = [&c] { return RenderCommand(c.render); }; });
+
+  CLI::App* mc = cli.add_subcommand("mc", "Monte Carlo over seeds: ANEES with its 95 % chi-square band, metric spreads");
+  AddRunOptions(mc, c.mc.run, /*with_outputs=*/false);
+  c.mc.run.out_dir = "out/mc";
+  c.mc.run.duration_s = 120.0;
+  mc->add_option("--runs", c.mc.runs, "Number of seeds (seed, seed+1, …)")
+      ->check(CLI::Range(1, 100000))->capture_default_str();
+  mc->add_option("--estimators", c.mc.estimators, "Estimators to compare (ekf, fej)")
+      ->check(CLI::IsMember({"ekf", "fej", "none"}))->delimiter(',');
+  mc->add_option("--threads", c.mc.threads, "Worker threads (0 = all cores)")
+      ->check(CLI::Range(0, 256))->capture_default_str();
+  mc->callback([&c] {
+    c.chosen = [&c] {
+      // --estimator, when given, narrows the comparison to that one estimator.
+      McOptions o = c.mc;
+      if (o.run.estimator != "none") o.estimators = {o.run.estimator};
+      return McCommand(o);
+    };
+  });
+
+  CLI::App* imp = cli.add_subcommand("import-r2v", "Import a Raster-to-Vector floor plan as a world file");
+  imp->add_option("PLAN", c.import_r2v.plan_path, "R2V annotation (.txt)")->required();
+  imp->add_option("--px-per-m", c.import_r2v.px_per_m, "Plan scale: pixels per metre")
+      ->required()->check(CLI::PositiveNumber);
+  imp->add_option("-o,--output", c.import_r2v.out_path, "World file to write (default: stdout)");
+  imp->add_option("--snap-px", c.import_r2v.snap_px, "Endpoint snapping tolerance (px)")
+      ->check(CLI::Range(0.0, 20.0))->capture_default_str();
+  imp->add_option("--thickness", c.import_r2v.thickness_m, "Wall thickness (m)")
+      ->check(CLI::Range(0.02, 0.5))->capture_default_str();
+  imp->add_flag("--keep-fixtures", c.import_r2v.keep_fixtures, "Keep fixture icons (bathtub, toilet, …) as obstacles");
+  imp->add_flag("--overwrite", c.import_r2v.overwrite, "Replace the output if it exists");
+  imp->callback([&c] { c.chosen = [&c] { return ImportR2vCommand(c.import_r2v); }; });
+
+  CLI::App* gen = cli.add_subcommand("generate", "Generate a random rectilinear apartment (valid by construction)");
+  gen->add_option("--rooms", c.generate.rooms, "Number of rooms")->check(CLI::Range(1, 40))->capture_default_str();
+  gen->add_option("--seed", c.generate.seed, "Seed")->capture_default_str();
+  gen->add_option("-o,--output", c.generate.out_path, "World file to write")->required();
+  gen->add_flag("--overwrite", c.generate.overwrite, "Replace the output if it exists");
+  gen->callback([&c] { c.chosen = [&c] { return GenerateCommand(c.generate); }; });
+}
+
+}  // namespace irslam::app

@@ -1,0 +1,98 @@
+// The subcommands of the irslam program and their options (SPEC §8).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace irslam::app {
+
+struct RunOptions {
+  std::string world_path;
+  std::uint64_t seed{1};
+  double duration_s{600.0};
+  double physics_rate_hz{200.0};
+  std::string controller{"wall-follow"};
+  std::string script_path;
+  double follow_distance_m{0.25};
+  double speed_m_s{0.2};
+  std::string estimator{"none"};
+  std::string association{"oracle"};
+  std::string out_dir{"out/run"};
+  std::string png_path;
+  std::string frames_dir;
+  std::string video_path;
+  double fps{30.0};
+  double speedup{20.0};
+  int width{1280};
+  int height{720};
+  bool overwrite{false};
+  bool quiet{false};
+};
+
+struct ValidateOptions {
+  std::vector<std::string> paths;
+  bool warnings_as_errors{false};
+};
+
+struct RenderOptions {
+  std::string world_path;
+  std::string out_path;
+  int width{1280};
+  int height{720};
+  bool overwrite{false};
+};
+
+struct McOptions {
+  RunOptions run;
+  int runs{50};
+  std::vector<std::string> estimators{"fej", "ekf"};
+  int threads{0};  // 0 = all cores
+};
+
+struct ImportOptions {
+  std::string plan_path;
+  double px_per_m{0.0};
+  std::string out_path;
+  double snap_px{3.0};
+  double thickness_m{0.10};
+  bool keep_fixtures{false};
+  bool overwrite{false};
+};
+
+struct GenerateOptions {
+  int rooms{3};
+  std::uint64_t seed{1};
+  std::string out_path;
+  bool overwrite{false};
+};
+
+int RunCommand(const RunOptions& options);
+// The run configuration a set of run options describes (reads --script).
+struct RunConfig;
+RunConfig MakeRunConfig(const RunOptions& options);
+int ValidateCommand(const ValidateOptions& options);
+int RenderCommand(const RenderOptions& options);
+int McCommand(const McOptions& options);
+int ImportR2vCommand(const ImportOptions& options);
+int GenerateCommand(const GenerateOptions& options);
+
+// Holds every subcommand's options and knows which one was chosen.
+struct CommandSet {
+  RunOptions run;
+  ValidateOptions validate;
+  RenderOptions render;
+  McOptions mc;
+  ImportOptions import_r2v;
+  GenerateOptions generate;
+  std::function<int()> chosen;
+
+  int Dispatch() const { return chosen(); }
+};
+
+void RegisterCommands(CLI::App& cli, CommandSet& commands);
+
+}  // namespace irslam::app

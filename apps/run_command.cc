@@ -1,0 +1,107 @@
+// `irslam run`: one headless run with metrics, trajectory, map and pictures.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "apps/commands.h"
+#include "apps/output_guard.h"
+#include "apps/progress_bar.h"
+#include "apps/run_metrics.h"
+#include "apps/run_outputs.h"
+#include "core/angle.h"
+#include "worlds/true_map.h"
+#include "worlds/world_loader.h"
+
+namespace irslam::app {
+namespace {
+
+// Reads a script: a JSON list of segments, each one of {"drive_m": d}, {"turn_deg": a},
+// {"wait_s": t}.
+std::vector<engine::ScriptSegment> LoadScript(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw UsageError(path + ": cannot open script file");
+  std::stringstream text;
+  text << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw UsageError(path + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_array() || j.empty()) {
+    throw UsageError(path + ": expected a non-empty list of segments like {\"drive_m\": 1.0}");
+  }
+  std::vector<engine::ScriptSegment> script;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const nlohmann::json& s = j[i];
+    const std::string where = path + ": /" + std::to_string(i);
+    if (!s.is_object() || s.size() != 1) {
+      throw UsageError(where + ": expected one of {\"drive_m\": d}, {\"turn_deg\": a}, {\"wait_s\": t}");
+    }
+    const auto& [key, value] = *s.items().begin();
+    if (!value.is_number() || !std::isfinite(value.get<double>())) {
+      throw UsageError(where + "/" + key + ": expected a finite number");
+    }
+    const double v = value.get<double>();
+    engine::ScriptSegment seg;
+    if (key == "drive_m") {
+      seg.kind = engine::ScriptSegment::Kind::kDrive;
+      seg.distance_m = v;
+    } else if (key == "turn_deg") {
+      seg.kind = engine::ScriptSegment::Kind::kTurn;
+      seg.angle_rad = DegToRad(v);
+    } else if (key == "wait_s") {
+      if (v < 0) throw UsageError(where + "/wait_s: expected a non-negative duration");
+      seg.kind = engine::ScriptSegment::Kind::kWait;
+      seg.duration_s = v;
+    } else {
+      throw UsageError(where + ": unknown segment \"" + key + "\"; expected drive_m, turn_deg or wait_s");
+    }
+    script.push_back(seg);
+  }
+  return script;
+}
+
+}  // namespace
+
+RunConfig MakeRunConfig(const RunOptions& o) {
+  RunConfig config;
+  config.seed = o.seed;
+  config.duration_s = o.duration_s;
+  config.physics_rate_hz = o.physics_rate_hz;
+  config.controller.kind = o.controller;
+  config.controller.follow_distance_m = o.follow_distance_m;
+  config.controller.speed_m_s = o.speed_m_s;
+  if (o.controller == "script") {
+    if (o.script_path.empty()) throw UsageError("--controller script needs --script FILE");
+    config.controller.script = LoadScript(o.script_path);
+  } else if (!o.script_path.empty()) {
+    throw UsageError("--script is only used with --controller script");
+  }
+  config.estimator = o.estimator;
+  config.association = o.association;
+  return config;
+}
+
+int RunCommand(const RunOptions& o) {
+  const worlds::World world = worlds::LoadWorld(o.world_path);
+  const worlds::TrueMap true_map = worlds::ComputeTrueMap(world);
+  const RunConfig config = MakeRunConfig(o);
+  PrepareOutputDir(o.out_dir, kRunOutputs, o.overwrite);
+
+  ProgressBar bar(world.name, !o.quiet && ProgressBar::StderrIsTerminal());
+  const RunResult result = Run(world, config, {}, [&bar](double f) { bar.Update(f); });
+  bar.Finish();
+
+  const RunMetrics metrics = ComputeMetrics(world, true_map, config, result);
+  const std::filesystem::path dir(o.out_dir);
+  WriteMetrics(dir / "metrics.json", metrics);
+  WriteTrajectoryCsv(dir / "trajectory.csv", result, world.robot.sensors.empty() ? 2 : world.robot.sensors.size());
+  WriteMapJson(dir / "map.json", result, config);
+  if (!o.quiet) std::printf("%s\n", SummaryLine(metrics).c_str());
+  return 0;
+}
+
+}  // namespace irslam::app

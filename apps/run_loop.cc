@@ -1,0 +1,144 @@
+#include "apps/run_loop.h"
+
+#include <chrono>
+#include <stdexcept>
+#include <cmath>
+
+#include "worlds/true_map.h"
+
+namespace irslam::app {
+namespace {
+
+Cov3 UpperTriangle(const Eigen::Matrix3d& P) {
+  return {P(0, 0), P(0, 1), P(0, 2), P(1, 1), P(1, 2), P(2, 2)};
+}
+
+slam::OracleTopology MakeTopology(const worlds::TrueMap& map) {
+  slam::OracleTopology topology;
+  for (const worlds::TrueCorner& c : map.corners) {
+    topology.corners.push_back({c.wall_in, c.wall_out, c.concave, c.right_angle});
+  }
+  return topology;
+}
+
+// A true corner counts as seen once valid beams have hit both of its walls within this
+// distance of the vertex: close enough that the readings show the corner's shape.
+constexpr double kCornerSeenRadius_m = 0.5;
+
+}  // namespace
+
+slam::EstimatorDef MakeEstimatorDef(const worlds::World& world, const RunConfig& config) {
+  slam::EstimatorDef def;
+  def.jacobians = config.estimator == "ekf" ? "standard" : "fej";
+  def.robot.wheel_radius_m = world.robot.wheel_radius_m;
+  def.robot.wheel_base_m = world.robot.wheel_base_m;
+  def.robot.counts_per_rev = world.robot.encoder_counts_per_rev;
+  for (const worlds::IrSensorDef& s : world.robot.sensors) {
+    slam::SensorModel m;
+    m.robot_from_sensor = s.robot_from_sensor;
+    m.min_range_m = s.min_range_m;
+    m.max_range_m = s.max_range_m;
+    m.noise_rel = s.noise_rel;
+    def.robot.sensors.push_back(m);
+  }
+  def.start = world.start;
+  return def;
+}
+
+RunResult Run(const worlds::World& world, const RunConfig& config, const StepObserver& observer,
+              const std::function<void(double)>& progress) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  engine::SimulationDef sim_def;
+  sim_def.physics_rate_hz = config.physics_rate_hz;
+  sim_def.seed = config.seed;
+  engine::Simulation sim(world, sim_def);
+  std::unique_ptr<engine::Controller> controller =
+      engine::MakeController(config.controller, world.robot, config.seed);
+
+  // The simulation fills in the default sensors when the world names none.
+  const slam::EstimatorDef est_def = MakeEstimatorDef(sim.world(), config);
+  std::unique_ptr<slam::Estimator> dead_reckoning = slam::MakeDeadReckoning(est_def);
+  std::unique_ptr<slam::Estimator> estimator;
+  if (config.estimator != "none") {
+    if (config.association == "oracle") {
+      estimator = slam::MakeOracleEkf(est_def, MakeTopology(sim.true_map()));
+    } else {
+      throw std::invalid_argument("--association scenario is not available yet");
+    }
+  }
+
+  const worlds::TrueMap& true_map = sim.true_map();
+  RunResult result;
+  result.wall_seen.assign(true_map.walls.size(), false);
+  result.corner_seen.assign(true_map.corners.size(), false);
+  // Per corner: hit near the vertex on wall_in (bit 0) and on wall_out (bit 1).
+  std::vector<int> corner_hits(true_map.corners.size(), 0);
+
+  const double frame_dt_s = 1.0 / world.robot.encoder_rate_hz;
+  const auto num_frames = static_cast<std::int64_t>(std::llround(config.duration_s / frame_dt_s));
+  result.steps.reserve(static_cast<std::size_t>(num_frames));
+
+  SensorFrame frame;  // the controller sees the previous frame's readings
+  std::vector<slam::OracleLabel> labels;
+  for (std::int64_t k = 0; k < num_frames; ++k) {
+    const engine::WheelCommand command = controller->Command(frame);
+    frame = sim.Step(command);
+    const engine::TruthFrame& truth = sim.truth();
+
+    dead_reckoning->Predict(frame.ticks_left, frame.ticks_right);
+    if (estimator) estimator->Predict(frame.ticks_left, frame.ticks_right);
+    if (frame.has_scan()) {
+      labels.assign(frame.ranges.size(), {});
+      for (std::size_t i = 0; i < frame.ranges.size() && i < truth.beams.size(); ++i) {
+        const engine::BeamTruth& beam = truth.beams[i];
+        if (!frame.ranges[i].valid() || !beam.hit) continue;
+        labels[i].true_wall = beam.true_wall;
+        if (beam.true_wall < 0) continue;
+        result.wall_seen[beam.true_wall] = true;
+        for (std::size_t c = 0; c < true_map.corners.size(); ++c) {
+          const worlds::TrueCorner& corner = true_map.corners[c];
+          if (Distance(corner.p, beam.point) > kCornerSeenRadius_m) continue;
+          if (beam.true_wall == corner.wall_in) corner_hits[c] |= 1;
+          if (beam.true_wall == corner.wall_out) corner_hits[c] |= 2;
+        }
+      }
+      if (estimator) {
+        estimator->Update(frame.ranges, config.association == "oracle" ? &labels : nullptr);
+      }
+    }
+
+    StepRecord record;
+    record.time_s = truth.time_s;
+    record.truth = truth.pose;
+    record.dead_reckoning = dead_reckoning->pose();
+    record.dead_reckoning_cov = UpperTriangle(dead_reckoning->pose_covariance());
+    const slam::Estimator& best = estimator ? *estimator : *dead_reckoning;
+    record.estimate = best.pose();
+    record.estimate_cov = UpperTriangle(best.pose_covariance());
+    record.ticks_left = frame.ticks_left;
+    record.ticks_right = frame.ticks_right;
+    record.bumper = frame.bumper;
+    record.ranges = frame.ranges;
+    result.steps.push_back(std::move(record));
+    if (estimator) result.hypotheses_max = std::max(result.hypotheses_max, estimator->hypotheses());
+
+    if (observer) observer(StepView{sim, *dead_reckoning, estimator.get(), result.steps});
+    if (progress && (k % 1000 == 0 || k + 1 == num_frames)) {
+      progress(static_cast<double>(k + 1) / static_cast<double>(num_frames));
+    }
+  }
+
+  for (std::size_t c = 0; c < corner_hits.size(); ++c) result.corner_seen[c] = corner_hits[c] == 3;
+  if (estimator) {
+    result.map = estimator->map();
+    result.counters = estimator->counters();
+  }
+  result.physics_steps = sim.physics_steps();
+  result.distance_m = sim.distance_m();
+  result.bumps = sim.bumps();
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace irslam::app

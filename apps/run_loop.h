@@ -1,0 +1,85 @@
+// The closed loop of one run: Box2D physics → the robot's sensors → estimator(s), with
+// ground truth kept beside them for evaluation and drawing only.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/pose2.h"
+#include "core/sensor_frame.h"
+#include "engine/controller.h"
+#include "engine/simulation.h"
+#include "slam/estimator.h"
+#include "worlds/world.h"
+
+namespace irslam::app {
+
+// Everything that defines a run besides the world.
+struct RunConfig {
+  std::uint64_t seed{1};
+  double duration_s{600.0};
+  double physics_rate_hz{200.0};
+  engine::ControllerDef controller{};
+  std::string estimator{"none"};     // none | ekf | fej
+  std::string association{"oracle"};  // oracle | scenario
+};
+
+// Upper triangle of a symmetric 3×3 covariance: xx, xy, xθ, yy, yθ, θθ.
+using Cov3 = std::array<double, 6>;
+inline Eigen::Matrix3d ToMatrix(const Cov3& c) {
+  Eigen::Matrix3d P;
+  P << c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5];
+  return P;
+}
+
+// One estimator step (one encoder interval) of a run.
+struct StepRecord {
+  double time_s{0.0};
+  Pose2 truth;
+  Pose2 dead_reckoning;
+  Cov3 dead_reckoning_cov{};
+  Pose2 estimate;        // = dead reckoning when the estimator is "none"
+  Cov3 estimate_cov{};
+  std::int32_t ticks_left{0};
+  std::int32_t ticks_right{0};
+  bool bumper{false};
+  std::vector<RangeReading> ranges;  // empty when no scan completed in this interval
+};
+
+// Called after every step with the live state, e.g. to draw frames.
+struct StepView {
+  const engine::Simulation& sim;
+  const slam::Estimator& dead_reckoning;
+  const slam::Estimator* slam;  // null when the estimator is "none"
+  const std::vector<StepRecord>& steps;
+};
+using StepObserver = std::function<void(const StepView&)>;
+
+struct RunResult {
+  std::vector<StepRecord> steps;
+  std::vector<slam::MapFeature> map;  // the estimator's final map (empty for "none")
+  std::vector<bool> wall_seen;        // per true wall: hit by a valid beam
+  std::vector<bool> corner_seen;      // per true corner
+  std::int64_t physics_steps{0};
+  double wall_time_s{0.0};
+  double distance_m{0.0};
+  int bumps{0};
+  int hypotheses_max{0};
+  slam::EstimatorCounters counters;  // what the estimator did with the beams
+};
+
+// Runs `config` in `world`. `progress` gets the completed fraction now and then.
+RunResult Run(const worlds::World& world, const RunConfig& config,
+              const StepObserver& observer = {},
+              const std::function<void(double)>& progress = {});
+
+// The estimator definition the run uses: the robot's calibration as a real robot knows it
+// (wheel geometry, sensor mounts) and the calibrated odometry noise.
+slam::EstimatorDef MakeEstimatorDef(const worlds::World& world, const RunConfig& config);
+
+}  // namespace irslam::app

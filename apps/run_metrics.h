@@ -1,0 +1,44 @@
+// The numbers every run reports (SPEC §6, §8), computed from a RunResult and ground truth
+// with the evaluation of slam/evaluation.h.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "apps/run_loop.h"
+#include "slam/evaluation.h"
+#include "worlds/true_map.h"
+
+namespace irslam::app {
+
+struct RunMetrics {
+  std::string world;
+  std::uint64_t seed{0};
+  double duration_s{0.0};
+  std::int64_t physics_steps{0};
+  double wall_time_s{0.0};
+  double realtime_factor{0.0};
+  double distance_m{0.0};
+  int bumps{0};
+  double boundary_seen_fraction{0.0};  // length share of the true walls hit by valid beams
+  slam::TrajectoryMetrics odometry;
+  std::optional<slam::TrajectoryMetrics> slam;  // absent for --estimator none
+  std::string estimator, association;
+  int hypotheses_max{0};
+  slam::MapMetrics map;
+  int walls_true{0}, corners_true{0};
+  slam::EstimatorCounters counters;
+};
+
+// ANEES leaves out nothing by default: the start pose is known exactly, so NEES is defined
+// from the first step (a zero covariance block is skipped by ComputePoseNees as invalid).
+inline constexpr double kAneesSkip_s = 0.0;
+
+// The plain true map the evaluation compares against, with the run's seen flags.
+slam::TrueMapRef MakeTrueMapRef(const worlds::TrueMap& map, const std::vector<bool>& wall_seen,
+                                const std::vector<bool>& corner_seen);
+
+RunMetrics ComputeMetrics(const worlds::World& world, const worlds::TrueMap& true_map,
+                          const RunConfig& config, const RunResult& result);
+
+}  // namespace irslam::app

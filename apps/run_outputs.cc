@@ -1,0 +1,217 @@
+#include "apps/run_outputs.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace irslam::app {
+namespace {
+
+using nlohmann::ordered_json;
+
+// Rounds for output so files read well and stay byte-stable: 1e-9 relative is far below
+// every physical resolution in the run.
+double Round(double v, int digits = 9) {
+  if (!std::isfinite(v)) return v;
+  const double scale = std::pow(10.0, digits);
+  return std::round(v * scale) / scale;
+}
+
+ordered_json TrajectoryJson(const slam::TrajectoryMetrics& t) {
+  ordered_json j;
+  j["ate_rmse_m"] = Round(t.ate_rmse_m);
+  j["final_position_error_m"] = Round(t.final_position_error_m);
+  j["final_heading_error_rad"] = Round(t.final_heading_error_rad);
+  j["rpe_translation_per_m"] = Round(t.rpe_translation_per_m);
+  j["rpe_heading_rad_per_m"] = Round(t.rpe_heading_rad_per_m);
+  j["anees_pose"] = Round(t.mean_nees_pose);
+  j["anees_position"] = Round(t.mean_nees_position);
+  j["anees_heading"] = Round(t.mean_nees_heading);
+  j["nees_steps"] = t.nees_steps;
+  return j;
+}
+
+std::ofstream OpenOut(const std::filesystem::path& path) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
+  return out;
+}
+
+const char* FeatureTypeName(slam::MapFeature::Type type) {
+  switch (type) {
+    case slam::MapFeature::Type::kWall: return "wall";
+    case slam::MapFeature::Type::kConcaveCorner: return "concave_corner";
+    case slam::MapFeature::Type::kConvexCorner: return "convex_corner";
+  }
+  return "unknown";
+}
+
+void AppendNumber(std::string& line, double v) {
+  char buf[40];
+  if (std::isnan(v)) {
+    line += "nan";
+    return;
+  }
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  line += buf;
+}
+
+}  // namespace
+
+std::string MetricsToJson(const RunMetrics& m) {
+  ordered_json j;
+  j["world"] = m.world;
+  j["seed"] = m.seed;
+  j["duration_s"] = Round(m.duration_s);
+  j["physics_steps"] = m.physics_steps;
+  j["wall_time_s"] = Round(m.wall_time_s, 3);
+  j["realtime_factor"] = Round(m.realtime_factor, 1);
+  j["distance_m"] = Round(m.distance_m);
+  j["bumps"] = m.bumps;
+  j["boundary_seen_fraction"] = Round(m.boundary_seen_fraction);
+  j["odometry"] = TrajectoryJson(m.odometry);
+  if (m.slam) {
+    ordered_json out;
+    out["estimator"] = m.estimator;
+    out["association"] = m.association;
+    out.update(TrajectoryJson(*m.slam));
+    out["hypotheses_max"] = m.hypotheses_max;
+    const slam::MapMetrics& mm = m.map;
+    ordered_json map;
+    map["walls_true"] = m.walls_true;
+    map["walls_seen"] = mm.walls_seen;
+    map["walls_found"] = mm.walls_found;
+    map["walls_missed"] = mm.walls_missed;
+    map["walls_spurious"] = mm.walls_spurious;
+    map["wall_angle_rmse_rad"] = Round(mm.wall_angle_rmse_rad);
+    map["wall_offset_rmse_m"] = Round(mm.wall_offset_rmse_m);
+    map["wall_angle_max_rad"] = Round(mm.wall_angle_max_rad);
+    map["wall_offset_max_m"] = Round(mm.wall_offset_max_m);
+    map["corners_true"] = m.corners_true;
+    map["corners_seen"] = mm.corners_seen;
+    map["corners_found"] = mm.corners_found;
+    map["corners_missed"] = mm.corners_missed;
+    map["corners_type_correct"] = mm.corners_type_correct;
+    map["corners_spurious"] = mm.corners_spurious;
+    map["corner_position_rmse_m"] = Round(mm.corner_position_rmse_m);
+    out["map"] = map;
+    const slam::EstimatorCounters& c = m.counters;
+    out["beams"] = {{"used", c.beams_used},         {"gated_out", c.beams_gated_out},
+                    {"invalid", c.beams_invalid},   {"unlabelled", c.beams_unlabelled},
+                    {"for_init", c.beams_for_init}, {"walls_initialised", c.walls_initialised},
+                    {"corners_initialised", c.corners_initialised}};
+    j["slam"] = out;
+  } else {
+    j["slam"] = nullptr;
+  }
+  return j.dump(2) + "\n";
+}
+
+void WriteMetrics(const std::filesystem::path& path, const RunMetrics& metrics) {
+  std::ofstream out = OpenOut(path);
+  out << MetricsToJson(metrics);
+}
+
+void WriteTrajectoryCsv(const std::filesystem::path& path, const RunResult& result,
+                        std::size_t num_sensors) {
+  std::ofstream out = OpenOut(path);
+  std::string header =
+      "time_s,true_x,true_y,true_theta,dr_x,dr_y,dr_theta,est_x,est_y,est_theta,"
+      "est_cov_xx,est_cov_xy,est_cov_xtheta,est_cov_yy,est_cov_ytheta,est_cov_thetatheta,"
+      "ticks_left,ticks_right,bumper";
+  for (std::size_t i = 0; i < num_sensors; ++i) {
+    header += ",ir" + std::to_string(i) + "_m,ir" + std::to_string(i) + "_status";
+  }
+  out << header << "\n";
+  std::string line;
+  for (const StepRecord& s : result.steps) {
+    line.clear();
+    for (double v : {s.time_s, s.truth.x, s.truth.y, s.truth.theta_rad, s.dead_reckoning.x,
+                     s.dead_reckoning.y, s.dead_reckoning.theta_rad, s.estimate.x, s.estimate.y,
+                     s.estimate.theta_rad}) {
+      AppendNumber(line, v);
+      line += ',';
+    }
+    for (double v : s.estimate_cov) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.6e", v);
+      line += buf;
+      line += ',';
+    }
+    line += std::to_string(s.ticks_left) + ',' + std::to_string(s.ticks_right) + ',' +
+            (s.bumper ? "1" : "0");
+    for (std::size_t i = 0; i < num_sensors; ++i) {
+      line += ',';
+      if (i >= s.ranges.size()) {
+        line += ',';  // no scan in this interval: both columns empty
+        continue;
+      }
+      const RangeReading& r = s.ranges[i];
+      AppendNumber(line, r.valid() ? r.range_m : std::nan(""));
+      line += r.status == RangeReading::Status::kValid      ? ",valid"
+              : r.status == RangeReading::Status::kNoReturn ? ",no_return"
+                                                            : ",invalid";
+    }
+    line += '\n';
+    out << line;
+  }
+}
+
+void WriteMapJson(const std::filesystem::path& path, const RunResult& result,
+                  const RunConfig& config) {
+  ordered_json j;
+  j["estimator"] = config.estimator;
+  j["association"] = config.association;
+  ordered_json features = ordered_json::array();
+  for (const slam::MapFeature& f : result.map) {
+    ordered_json o;
+    o["id"] = f.id;
+    o["type"] = FeatureTypeName(f.type);
+    if (f.type == slam::MapFeature::Type::kWall) {
+      o["r_m"] = Round(f.params[0]);
+      o["phi_rad"] = Round(f.params[1]);
+      o["covariance"] = {{Round(f.covariance(0, 0), 12), Round(f.covariance(0, 1), 12)},
+                         {Round(f.covariance(1, 0), 12), Round(f.covariance(1, 1), 12)}};
+      o["extent_m"] = {Round(f.extent_min), Round(f.extent_max)};
+    } else {
+      o["x_m"] = Round(f.params[0]);
+      o["y_m"] = Round(f.params[1]);
+      o["phi_rad"] = Round(f.params[2]);
+      ordered_json cov = ordered_json::array();
+      for (int r = 0; r < 3; ++r) {
+        cov.push_back({Round(f.covariance(r, 0), 12), Round(f.covariance(r, 1), 12),
+                       Round(f.covariance(r, 2), 12)});
+      }
+      o["covariance"] = cov;
+      o["extent_m"] = {Round(f.extent_min), Round(f.extent_max)};
+    }
+    features.push_back(o);
+  }
+  j["features"] = features;
+  std::ofstream out = OpenOut(path);
+  out << j.dump(2) << "\n";
+}
+
+std::string SummaryLine(const RunMetrics& m) {
+  char buf[512];
+  int n = std::snprintf(buf, sizeof buf,
+                        "%s seed %llu: %.0f s simulated in %.2f s (%.0fx real time), %.1f m, "
+                        "%d bumps | dead reckoning ATE %.3f m",
+                        m.world.c_str(), static_cast<unsigned long long>(m.seed), m.duration_s,
+                        m.wall_time_s, m.realtime_factor, m.distance_m, m.bumps,
+                        m.odometry.ate_rmse_m);
+  if (m.slam && n > 0 && n < static_cast<int>(sizeof buf)) {
+    std::snprintf(buf + n, sizeof buf - n,
+                  " | %s/%s ATE %.3f m, final heading %.2f deg, ANEES %.2f, walls %d/%d found "
+                  "(%d spurious), corners %d/%d",
+                  m.estimator.c_str(), m.association.c_str(), m.slam->ate_rmse_m,
+                  m.slam->final_heading_error_rad * 180.0 / 3.14159265358979323846,
+                  m.slam->mean_nees_pose, m.map.walls_found, m.map.walls_seen, m.map.walls_spurious,
+                  m.map.corners_found, m.map.corners_seen);
+  }
+  return buf;
+}
+
+}  // namespace irslam::app

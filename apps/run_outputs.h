@@ -1,0 +1,24 @@
+// Writes a run's files (SPEC §8): metrics.json, trajectory.csv, map.json.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "apps/run_metrics.h"
+
+namespace irslam::app {
+
+inline const std::vector<std::string> kRunOutputs = {"metrics.json", "trajectory.csv",
+                                                     "map.json"};
+
+std::string MetricsToJson(const RunMetrics& metrics);
+void WriteMetrics(const std::filesystem::path& path, const RunMetrics& metrics);
+void WriteTrajectoryCsv(const std::filesystem::path& path, const RunResult& result,
+                        std::size_t num_sensors);
+void WriteMapJson(const std::filesystem::path& path, const RunResult& result,
+                  const RunConfig& config);
+// One line for the terminal.
+std::string SummaryLine(const RunMetrics& metrics);
+
+}  // namespace irslam::app

@@ -1,0 +1,73 @@
+// The world subcommands: validate, render (preview), import-r2v, generate.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "apps/commands.h"
+#include "apps/output_guard.h"
+#include "worlds/r2v_import.h"
+#include "worlds/true_map.h"
+#include "worlds/world_loader.h"
+
+namespace irslam::app {
+namespace {
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw UsageError(path + ": cannot open for writing");
+  out << text;
+  if (!out) throw UsageError(path + ": write failed");
+}
+
+}  // namespace
+
+int ValidateCommand(const ValidateOptions& options) {
+  int failures = 0;
+  for (const std::string& path : options.paths) {
+    try {
+      const worlds::World world = worlds::LoadWorld(path);
+      const worlds::TrueMap map = worlds::ComputeTrueMap(world);
+      std::printf("%s: ok (%s: %zu walls, %zu corners in the true map)\n", path.c_str(),
+                  world.name.c_str(), map.walls.size(), map.corners.size());
+    } catch (const worlds::WorldError& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      ++failures;
+    }
+  }
+  return failures == 0 ? 0 : 2;
+}
+
+int RenderCommand(const RenderOptions& options) {
+  throw UsageError("render: not available in this build yet");
+}
+
+int ImportR2vCommand(const ImportOptions& options) {
+  if (!options.out_path.empty()) CheckWritableFile(options.out_path, options.overwrite);
+  worlds::R2vImportOptions import;
+  import.px_per_m = options.px_per_m;
+  import.snap_px = options.snap_px;
+  import.wall_thickness_m = options.thickness_m;
+  import.keep_fixtures = options.keep_fixtures;
+  worlds::R2vImportReport report;
+  const worlds::World world = worlds::ImportR2v(options.plan_path, import, &report);
+  const std::string json = worlds::WorldToJson(world);
+  if (options.out_path.empty()) {
+    std::cout << json;
+  } else {
+    WriteText(options.out_path, json);
+  }
+  std::fprintf(stderr,
+               "%s: %d wall lines -> %d walls (%d pieces), %d doors cut, %d exterior openings "
+               "kept closed, %d rooms, %d balconies, start in %s (clearance %.2f m)\n",
+               options.plan_path.c_str(), report.wall_lines, report.walls_merged,
+               report.walls_written, report.doors_cut, report.doors_exterior, report.rooms,
+               report.balconies, report.start_room.empty() ? "an unlabelled room" : report.start_room.c_str(),
+               report.start_clearance_m);
+  return 0;
+}
+
+int GenerateCommand(const GenerateOptions& options) {
+  throw UsageError("generate: not available in this build yet");
+}
+
+}  // namespace irslam::app
