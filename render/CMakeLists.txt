@@ -1,5 +1,13 @@
+# irslam::render — OSMesa offscreen drawing of Scenes, PNG and video output, world previews.
 add_library(irslam_render
-  render.cc
+  demo_scene.cc
+  draw_list.cc
+  layout.cc
+  png.cc
+  renderer.cc
+  scene_painter.cc
+  video_writer.cc
+  world_preview.cc
 )
 add_library(irslam::render ALIAS irslam_render)
 target_link_libraries(irslam_render PUBLIC irslam::worlds PRIVATE PkgConfig::OSMESA)

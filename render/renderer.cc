@@ -1,0 +1,353 @@
+#include "render/renderer.h"
+
+#include <GL/osmesa.h>
+#include <GL/glcorearb.h>
+
+#include <string>
+#include <vector>
+
+#include "render/draw_list.h"
+#include "render/palette.h"
+#include "render/render_error.h"
+#include "render/scene_painter.h"
+
+namespace irslam::render {
+namespace {
+
+// osmesa.h pulls in GL/gl.h, which defines GL_VERSION_1_1 and so hides glcorearb.h's
+// OpenGL 1.1 pointer typedefs; the one 1.1 function used is typed here.
+using PfnDrawArrays = void(APIENTRYP)(GLenum mode, GLint first, GLsizei count);
+
+// The OpenGL functions the renderer uses, resolved through OSMesaGetProcAddress (a core
+// context exports no symbols to link against).
+#define IRSLAM_GL_FUNCTIONS(X)                                              \
+  X(PFNGLGETSTRINGPROC, GetString)                                          \
+  X(PFNGLGETERRORPROC, GetError)                                            \
+  X(PFNGLGETINTEGERVPROC, GetIntegerv)                                      \
+  X(PFNGLVIEWPORTPROC, Viewport)                                            \
+  X(PFNGLCLEARCOLORPROC, ClearColor)                                        \
+  X(PFNGLCLEARSTENCILPROC, ClearStencil)                                    \
+  X(PFNGLCLEARPROC, Clear)                                                  \
+  X(PFNGLENABLEPROC, Enable)                                                \
+  X(PFNGLDISABLEPROC, Disable)                                              \
+  X(PFNGLBLENDFUNCSEPARATEPROC, BlendFuncSeparate)                          \
+  X(PFNGLCOLORMASKPROC, ColorMask)                                          \
+  X(PFNGLSTENCILFUNCPROC, StencilFunc)                                      \
+  X(PFNGLSTENCILOPPROC, StencilOp)                                          \
+  X(PFNGLSTENCILMASKPROC, StencilMask)                                      \
+  X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                              \
+  X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)                        \
+  X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                              \
+  X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer)              \
+  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)                \
+  X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                            \
+  X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)                      \
+  X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)                            \
+  X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage)                      \
+  X(PFNGLRENDERBUFFERSTORAGEMULTISAMPLEPROC, RenderbufferStorageMultisample) \
+  X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)                              \
+  X(PFNGLREADBUFFERPROC, ReadBuffer)                                        \
+  X(PFNGLPIXELSTOREIPROC, PixelStorei)                                      \
+  X(PFNGLREADPIXELSPROC, ReadPixels)                                        \
+  X(PFNGLCREATESHADERPROC, CreateShader)                                    \
+  X(PFNGLSHADERSOURCEPROC, ShaderSource)                                    \
+  X(PFNGLCOMPILESHADERPROC, CompileShader)                                  \
+  X(PFNGLGETSHADERIVPROC, GetShaderiv)                                      \
+  X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)                            \
+  X(PFNGLDELETESHADERPROC, DeleteShader)                                    \
+  X(PFNGLCREATEPROGRAMPROC, CreateProgram)                                  \
+  X(PFNGLATTACHSHADERPROC, AttachShader)                                    \
+  X(PFNGLLINKPROGRAMPROC, LinkProgram)                                      \
+  X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                                    \
+  X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog)                          \
+  X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                                  \
+  X(PFNGLUSEPROGRAMPROC, UseProgram)                                        \
+  X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                        \
+  X(PFNGLUNIFORM2FPROC, Uniform2f)                                          \
+  X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                              \
+  X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)                        \
+  X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                              \
+  X(PFNGLGENBUFFERSPROC, GenBuffers)                                        \
+  X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                                  \
+  X(PFNGLBINDBUFFERPROC, BindBuffer)                                        \
+  X(PFNGLBUFFERDATAPROC, BufferData)                                        \
+  X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                      \
+  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)              \
+  X(PfnDrawArrays, DrawArrays)
+
+struct Gl {
+#define IRSLAM_GL_MEMBER(type, name) type name = nullptr;
+  IRSLAM_GL_FUNCTIONS(IRSLAM_GL_MEMBER)
+#undef IRSLAM_GL_MEMBER
+
+  void Load() {
+#define IRSLAM_GL_LOAD(type, name)                                                       \
+  name = reinterpret_cast<type>(OSMesaGetProcAddress("gl" #name));                      \
+  if (name == nullptr) throw RenderError("render: OpenGL function gl" #name " not found");
+    IRSLAM_GL_FUNCTIONS(IRSLAM_GL_LOAD)
+#undef IRSLAM_GL_LOAD
+  }
+};
+
+// Vertices arrive in pixels (origin top-left, y down) and map to NDC with pixel row 0 at
+// the bottom of GL's framebuffer, so glReadPixels (bottom row first) yields the top row
+// first without a flip.
+constexpr const char* kVertexShader = R"(#version 450 core
+layout(location = 0) in vec2 position_px;
+layout(location = 1) in vec4 color;
+uniform vec2 size_px;
+out vec4 v_color;
+void main() {
+  gl_Position = vec4(2.0 * position_px / size_px - 1.0, 0.0, 1.0);
+  v_color = color;
+}
+)";
+
+constexpr const char* kFragmentShader = R"(#version 450 core
+in vec4 v_color;
+out vec4 frag_color;
+void main() { frag_color = v_color; }
+)";
+
+}  // namespace
+
+struct Renderer::Impl {
+  RendererOptions options;
+  OSMesaContext context = nullptr;
+  std::vector<unsigned char> dummy_buffer;  // OSMesa needs a buffer to make current
+  Gl gl;
+  GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth_stencil = 0;
+  GLuint resolve_fbo = 0, resolve_color = 0;
+  GLuint program = 0, vao = 0, vbo = 0;
+  GLint size_uniform = -1;
+  bool stencil_clean = false;  // all stencil samples are zero
+  std::string renderer_name;
+  DrawList draw_list;
+
+  void MakeCurrent() {
+    if (!OSMesaMakeCurrent(context, dummy_buffer.data(), GL_UNSIGNED_BYTE, 1, 1)) {
+      throw RenderError("render: OSMesaMakeCurrent failed");
+    }
+  }
+
+  GLuint Compile(GLenum type, const char* source) {
+    const GLuint s = gl.CreateShader(type);
+    gl.ShaderSource(s, 1, &source, nullptr);
+    gl.CompileShader(s);
+    GLint ok = 0;
+    gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+      char log[2048] = {};
+      gl.GetShaderInfoLog(s, sizeof log, nullptr, log);
+      throw RenderError(std::string("render: shader does not compile: ") + log);
+    }
+    return s;
+  }
+
+  void Create() {
+    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS, 0,
+                           OSMESA_STENCIL_BITS, 0,
+                           OSMESA_ACCUM_BITS, 0,
+                           OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION, 4,
+                           OSMESA_CONTEXT_MINOR_VERSION, 5,
+                           0};
+    context = OSMesaCreateContextAttribs(attribs, nullptr);
+    if (context == nullptr) {
+      throw RenderError(
+          "render: could not create an OSMesa OpenGL 4.5 core context (needs Mesa's "
+          "libosmesa6 with llvmpipe)");
+    }
+    dummy_buffer.assign(4, 0);
+    MakeCurrent();
+    gl.Load();
+    renderer_name = reinterpret_cast<const char*>(gl.GetString(GL_RENDERER));
+
+    const int w = options.width_px, h = options.height_px;
+    GLint max_size = 0, max_samples = 0;
+    gl.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+    gl.GetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    if (w <= 0 || h <= 0 || w > max_size || h > max_size) {
+      throw RenderError("render: image size " + std::to_string(w) + "x" + std::to_string(h) +
+                        " outside 1.." + std::to_string(max_size));
+    }
+    if (options.msaa_samples < 1 || options.msaa_samples > max_samples) {
+      throw RenderError("render: msaa_samples = " + std::to_string(options.msaa_samples) +
+                        ", expected 1.." + std::to_string(max_samples));
+    }
+
+    gl.GenRenderbuffers(1, &msaa_color);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, msaa_color);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, options.msaa_samples, GL_RGBA8, w, h);
+    gl.GenRenderbuffers(1, &msaa_depth_stencil);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, msaa_depth_stencil);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, options.msaa_samples,
+                                      GL_DEPTH24_STENCIL8, w, h);
+    gl.GenFramebuffers(1, &msaa_fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                               msaa_depth_stencil);
+    if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw RenderError("render: multisampled framebuffer incomplete");
+    }
+    gl.GenRenderbuffers(1, &resolve_color);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, resolve_color);
+    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    gl.GenFramebuffers(1, &resolve_fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                               resolve_color);
+    if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw RenderError("render: resolve framebuffer incomplete");
+    }
+
+    const GLuint vs = Compile(GL_VERTEX_SHADER, kVertexShader);
+    const GLuint fs = Compile(GL_FRAGMENT_SHADER, kFragmentShader);
+    program = gl.CreateProgram();
+    gl.AttachShader(program, vs);
+    gl.AttachShader(program, fs);
+    gl.LinkProgram(program);
+    gl.DeleteShader(vs);
+    gl.DeleteShader(fs);
+    GLint ok = 0;
+    gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (!ok) {
+      char log[2048] = {};
+      gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
+      throw RenderError(std::string("render: shader program does not link: ") + log);
+    }
+    size_uniform = gl.GetUniformLocation(program, "size_px");
+
+    gl.GenVertexArrays(1, &vao);
+    gl.BindVertexArray(vao);
+    gl.GenBuffers(1, &vbo);
+    gl.BindBuffer(GL_ARRAY_BUFFER, vbo);
+    static_assert(sizeof(Vertex) == 12);
+    gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(Vertex), nullptr);
+    gl.VertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Vertex),
+                           reinterpret_cast<const void*>(2 * sizeof(float)));
+    gl.EnableVertexAttribArray(0);
+    gl.EnableVertexAttribArray(1);
+  }
+
+  void Destroy() {
+    if (context == nullptr) return;
+    if (OSMesaMakeCurrent(context, dummy_buffer.data(), GL_UNSIGNED_BYTE, 1, 1) &&
+        gl.DeleteBuffers != nullptr) {
+      gl.DeleteBuffers(1, &vbo);
+      gl.DeleteVertexArrays(1, &vao);
+      gl.DeleteProgram(program);
+      gl.DeleteFramebuffers(1, &msaa_fbo);
+      gl.DeleteFramebuffers(1, &resolve_fbo);
+      gl.DeleteRenderbuffers(1, &msaa_color);
+      gl.DeleteRenderbuffers(1, &msaa_depth_stencil);
+      gl.DeleteRenderbuffers(1, &resolve_color);
+    }
+    OSMesaDestroyContext(context);
+    context = nullptr;
+  }
+
+  void Draw(const Scene& scene, Image* image) {
+    const int w = options.width_px, h = options.height_px;
+    const Layout layout = ComputeLayout(scene, w, h);
+    PaintScene(scene, layout, &draw_list);
+
+    MakeCurrent();
+    gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+    gl.Viewport(0, 0, w, h);
+    const Rgba bg = palette::kBackground;
+    gl.ClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
+    // Every stencil fill leaves the bits it touched at zero (its cover clears them), so the
+    // stencil buffer only needs clearing after a frame that did not finish.
+    GLbitfield clear_bits = GL_COLOR_BUFFER_BIT;
+    if (!stencil_clean) {
+      gl.ClearStencil(0);
+      gl.StencilMask(0xFF);
+      clear_bits |= GL_STENCIL_BUFFER_BIT;
+    }
+    stencil_clean = false;
+    gl.Clear(clear_bits);
+
+    gl.UseProgram(program);
+    gl.Uniform2f(size_uniform, static_cast<float>(w), static_cast<float>(h));
+    gl.BindVertexArray(vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, vbo);
+    const std::vector<Vertex>& v = draw_list.vertices();
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(Vertex)),
+                  v.empty() ? nullptr : v.data(), GL_STREAM_DRAW);
+
+    gl.Enable(GL_BLEND);
+    // Straight alpha for colour; alpha accumulates so the target stays opaque.
+    gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    gl.Disable(GL_DEPTH_TEST);
+    gl.Disable(GL_CULL_FACE);
+    if (options.msaa_samples > 1) gl.Enable(GL_MULTISAMPLE);
+    for (const DrawBatch& b : draw_list.batches()) {
+      if (b.kind == DrawBatch::Kind::kTriangles) {
+        gl.DrawArrays(GL_TRIANGLES, b.first, b.count);
+        continue;
+      }
+      // Even-odd fill: every fan toggles bit 0 (GL_INVERT); the cover paints where it is
+      // set and clears it again (GL_ZERO) for the next polygon.
+      gl.Enable(GL_STENCIL_TEST);
+      gl.StencilMask(0x01);
+      gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+      gl.StencilFunc(GL_ALWAYS, 0, 0x01);
+      gl.StencilOp(GL_KEEP, GL_KEEP, GL_INVERT);
+      gl.DrawArrays(GL_TRIANGLES, b.first, b.count);
+      gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+      gl.StencilFunc(GL_EQUAL, 1, 0x01);
+      gl.StencilOp(GL_ZERO, GL_ZERO, GL_ZERO);
+      gl.DrawArrays(GL_TRIANGLES, b.cover_first, b.cover_count);
+      gl.Disable(GL_STENCIL_TEST);
+    }
+
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo);
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
+    gl.BlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo);
+    gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    image->width = w;
+    image->height = h;
+    image->rgb.resize(static_cast<std::size_t>(w) * h * 3);
+    gl.ReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, image->rgb.data());
+    const GLenum err = gl.GetError();
+    if (err != GL_NO_ERROR) {
+      throw RenderError("render: OpenGL error " + std::to_string(err) + " while drawing");
+    }
+    stencil_clean = true;
+  }
+};
+
+Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl>()) {
+  impl_->options = options;
+  try {
+    impl_->Create();
+  } catch (...) {
+    impl_->Destroy();
+    throw;
+  }
+}
+
+Renderer::~Renderer() { impl_->Destroy(); }
+
+Image Renderer::Render(const Scene& scene) {
+  Image image;
+  impl_->Draw(scene, &image);
+  return image;
+}
+
+void Renderer::Render(const Scene& scene, Image* image) { impl_->Draw(scene, image); }
+
+Layout Renderer::LayoutFor(const Scene& scene) const {
+  return ComputeLayout(scene, impl_->options.width_px, impl_->options.height_px);
+}
+
+int Renderer::width_px() const { return impl_->options.width_px; }
+int Renderer::height_px() const { return impl_->options.height_px; }
+const char* Renderer::gl_renderer() const { return impl_->renderer_name.c_str(); }
+
+}  // namespace irslam::render
