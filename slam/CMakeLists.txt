@@ -1,9 +1,11 @@
 # slam: Eigen only (SPEC §2). It never sees Box2D, JSON or OpenGL.
 add_library(irslam_slam
+  chi_square.cc
   corner_model.cc
   dead_reckoning.cc
   delayed_wall_init.cc
   ekf_slam.cc
+  evaluation.cc
   feature_init.cc
   motion_model.cc
   oracle_ekf.cc

@@ -49,7 +49,8 @@ void EkfSlam::Predict(double counts_left, double counts_right) {
 
   const int n = state_size();
   const Eigen::Matrix3d P_rr = P_.topLeftCorner<3, 3>();
-  P_.topLeftCorner<3, 3>() = F * P_rr * F.transpose() + G * Q * G.transpose();
+  const Eigen::Matrix3d P_rr_next = F * P_rr * F.transpose() + G * Q * G.transpose();
+  P_.topLeftCorner<3, 3>() = 0.5 * (P_rr_next + P_rr_next.transpose());
   if (n > 3) {
     const Eigen::MatrixXd P_rm = F * P_.topRightCorner(3, n - 3);
     P_.topRightCorner(3, n - 3) = P_rm;

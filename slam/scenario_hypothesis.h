@@ -1,0 +1,92 @@
+// One hypothesis (branch) of scenario based data association (SPEC §5.5): a filter copy with
+// its log-likelihood, health window, delayed-init tracks and the decisions it has taken since
+// the last commit; plus the candidate scenarios one beam can have in it.
+//
+// Candidates of one beam with reading z in a branch:
+//   known wall W         valid prediction, hit within W's extent ± margin, ν²/S ≤ 6.63
+//   corner segment A / B valid prediction, hit within the segment's extent + margin, gated
+//   new corner from W    hit point p off W by |n·p − r_w| ≥ corner_min_offset, its foot
+//                        c = p − (n·p − r_w) n near an end of W's extent; type from the side:
+//                        n·p − r_w > 0 ⇒ concave (the next wall stands in W's free space),
+//                        < 0 ⇒ convex (it turns away behind W's line)
+//   unexplained          always: clutter, or a point of a wall not yet mapped (it joins a
+//                        delayed-init track; a track that never fits a line was clutter)
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "slam/delayed_wall_init.h"
+#include "slam/ekf_slam.h"
+#include "slam/scenario_options.h"
+
+namespace irslam::slam {
+
+// What one beam was taken to be, as finally committed (or dropped).
+struct BeamDecision {
+  enum class Kind {
+    kKnownWall,  // a mapped stand-alone wall (feature_id)
+    kCornerA,    // segment A of a mapped corner (feature_id)
+    kCornerB,    // segment B of a mapped corner
+    kNewWall,    // a point of a wall being initialised (feature_id: the wall, −1 still pending)
+    kNewCorner,  // initialised a corner from a known wall (feature_id: the corner)
+    kClutter,    // explained by nothing in the map (its track never became a wall)
+    kDropped,    // stayed ambiguous too long: not used
+  };
+  std::int64_t scan{0};  // index of the scan since the start
+  int sensor{0};
+  Kind kind{Kind::kClutter};
+  int feature_id{-1};  // kNewWall before resolution: the branch's track id
+};
+
+// A delayed wall initialisation of unexplained beams.
+struct WallTrack {
+  int id{-1};
+  PendingWall pending;
+  Vec2 last_hit;  // world point of the latest beam that joined
+};
+
+struct ScenarioBranch {
+  explicit ScenarioBranch(EkfSlam f) : filter(std::move(f)) {}
+
+  EkfSlam filter;
+  double log_likelihood{0.0};
+  std::vector<double> nis_window;  // NIS of its latest known-feature beams, oldest first
+  std::vector<WallTrack> tracks;
+  int next_track_id{0};
+  std::vector<BeamDecision> decisions;  // since the last commit
+  // Outcomes of tracks since the last commit: (track id, wall feature id or −1 if dropped).
+  std::vector<std::pair<int, int>> track_outcomes;
+  int walls_initialised{0};
+  int corners_initialised{0};
+
+  double health_nis() const;  // Σ of nis_window
+};
+
+struct BeamCandidate {
+  enum class Kind { kKnown, kNewCorner, kUnexplained } kind{Kind::kUnexplained};
+  BeamObservation obs;  // kKnown: the linearised beam (feature, segment)
+  double nis{0.0};      // kKnown: ν²/S alone
+  int wall_id{-1};      // kNewCorner: the known wall W
+  CornerType corner_type{CornerType::kConcave};
+  CornerSegment wall_segment{CornerSegment::kA};  // which segment W becomes
+};
+
+// The candidates of beam `sensor` with reading `range_m` in `branch`, unexplained last.
+std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int sensor,
+                                               double range_m, const ScenarioOptions& options);
+
+// True when some mapped feature predicts a valid hit of beam `sensor` well inside its
+// observed extent and under the sensor's max range: not seeing it is a missed detection.
+bool ExpectsDetection(const ScenarioBranch& branch, int sensor, const ScenarioOptions& options);
+
+// Initialises the corner of candidate `c` (kNewCorner) in the branch's filter from its wall
+// and the beam: full joint covariance (SPEC §5.3), the wall leaves the state. Returns the
+// corner's id, or −1 when the corner would not be geometrically valid.
+int InitCorner(ScenarioBranch& branch, const BeamCandidate& c, int sensor, double range_m);
+
+// Maps agree: same feature kinds and counts, and pose and features pairwise within the
+// merge gates (Mahalanobis, covariances of `a`).
+bool MapsAgree(const ScenarioBranch& a, const ScenarioBranch& b, const ScenarioOptions& options);
+
+}  // namespace irslam::slam

@@ -1,0 +1,65 @@
+// Every threshold of scenario based data association (SPEC §5.5), with SPEC's defaults.
+//
+// Score of a branch (log-likelihood, summed over its scans):
+//   known feature, beams j ∈ K jointly:  ln N(ν_K; 0, S_K) + |K| ln P_D
+//   new corner (the beam initialises it): ln(p_new_corner / z_span)
+//   unexplained (clutter or a new wall's point, kept in a delayed-init track):
+//                                          ln(p_unexplained / z_span)
+//   missed detection (a mapped feature predicts a hit well inside its extent, the beam
+//   went elsewhere or had no return):     ln(1 − P_D)
+//   z_span = max range − min range: a reading the map does not explain is uniform over it.
+#pragma once
+
+#include "core/angle.h"
+
+namespace irslam::slam {
+
+struct ScenarioOptions {
+  // Gates (SPEC §5.5).
+  double gate_one_beam_chi2{6.63};   // 6.63 = χ²₁(0.99): νᵀS⁻¹ν of one beam
+  double gate_two_beams_chi2{9.21};  // 9.21 = χ²₂(0.99): both beams jointly (pose-correlated)
+
+  // Geometric validity of a candidate.
+  double max_incidence_rad{DegToRad(70.0)};  // beam vs feature normal
+  double extent_margin_m{0.20};   // hit may lie this far beyond a feature's observed extent
+  double corner_tip_margin_m{0.05};  // ... and this far past a corner point (spot width)
+
+  // Score terms.
+  double detection_probability{0.95};  // P_D of a mapped feature in the beam's valid range
+  double p_unexplained{0.05};  // prior weight of "clutter / new wall" per beam
+  double p_new_corner{0.05};   // prior weight of "a new corner of this known wall" per beam
+  double missed_inner_margin_m{0.10};  // missed detection only this far inside the extent
+  double missed_range_margin_m{0.05};  // ... and for predictions under max range − this
+
+  // Branch health: Σ NIS over the last `health_window` beams ≤ health_chi2 or the branch dies.
+  int health_window{10};
+  double health_chi2{23.2};  // 23.2 = χ²₁₀(0.99)
+
+  // Pruning, N-best cap, commit.
+  double prune_log_ratio{6.9};  // ln(10³): a branch this far below the best dies
+  int max_branches{8};          // N-best cap
+  double commit_log_ratio{6.9};  // SPRT: leader ahead of the runner-up by this ⇒ commit
+  int ambiguity_max_beams{30};   // undecided for this many beams ⇒ the beams are dropped
+  double ambiguity_max_travel_m{0.5};  // ... or for this much travel
+
+  // Merging: two branches agree when their maps have the same features (kind by kind) and
+  // every feature and the pose differ by a Mahalanobis distance under these (χ²(0.99)).
+  double merge_pose_chi2{11.34};     // 11.34 = χ²₃(0.99)
+  double merge_wall_chi2{9.21};      // 9.21 = χ²₂(0.99)
+  double merge_corner_chi2{11.34};   // 11.34 = χ²₃(0.99)
+
+  // New corner from a known wall W (thesis §2.4: concave — the front beam meets the next wall
+  // early; convex — the side beam loses W and finds the wall turning away).
+  double corner_min_offset_m{0.04};  // |n·p − r_w| of the hit point p: clearly off W
+  double corner_inside_m{0.10};      // corner point may lie this far inside W's extent end
+  double corner_ahead_m{0.80};       // ... and up to this far beyond it
+
+  // Delayed-init tracks of unexplained beams.
+  double track_line_gate_m{0.04};    // a hit joins a fitted track within this of its line
+  double track_point_gate_m{0.20};   // ... or an unfitted track within this of its last hit
+  double track_residual_p{0.99};     // TLS residual χ² test before a track becomes a wall
+  double duplicate_angle_rad{DegToRad(10.0)};  // a track's wall matching a mapped line
+  double duplicate_offset_m{0.08};             // this closely is not a new wall
+};
+
+}  // namespace irslam::slam
