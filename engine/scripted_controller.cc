@@ -19,38 +19,33 @@ constexpr double kTurnTolerance_rad = 0.003;
 ScriptedController::ScriptedController(const ControllerDef& def, const worlds::RobotDef& robot)
     : def_(def), robot_(robot), odometry_(robot) {}
 
-void ScriptedController::StartSegment(double time_s) {
-  segment_start_ = odometry_.pose();
-  segment_start_heading_rad_ = odometry_.heading_unwrapped_rad();
-  segment_start_time_s_ = time_s;
-  started_ = true;
-}
-
 WheelCommand ScriptedController::Command(const SensorFrame& latest) {
   odometry_.Add(latest.ticks_left, latest.ticks_right);
   const double t = latest.time_s;
   while (!done()) {
-    if (!started_) StartSegment(t);
+    if (!started_) {
+      segment_start_time_s_ = t;
+      started_ = true;
+    }
     const ScriptSegment& seg = def_.script[current_];
     double v = 0.0, omega = 0.0;
     bool finished = false;
     switch (seg.kind) {
       case ScriptSegment::Kind::kDrive: {
-        // Progress along the segment's start heading.
-        const Vec2 along = UnitVector(segment_start_.theta_rad);
-        const double progress = Dot(odometry_.pose().translation() - segment_start_.translation(), along);
+        // Progress along the goal heading from the previous goal position.
+        const Vec2 along = UnitVector(goal_heading_rad_);
+        const double progress = Dot(odometry_.pose().translation() - goal_position_, along);
         const double remaining = seg.distance_m - progress;
         finished = std::abs(remaining) < kDriveTolerance_m ||
                    (seg.distance_m >= 0.0 ? remaining < 0.0 : remaining > 0.0);
         v = std::clamp(kApproachGain_1_s * remaining, -def_.speed_m_s, def_.speed_m_s);
         if (std::abs(v) < 0.02) v = std::copysign(0.02, remaining);
-        omega = -kHeadingGain_1_s *
-                (odometry_.heading_unwrapped_rad() - segment_start_heading_rad_);
+        omega = -kHeadingGain_1_s * (odometry_.heading_unwrapped_rad() - goal_heading_rad_);
         break;
       }
       case ScriptSegment::Kind::kTurn: {
         const double remaining =
-            seg.angle_rad - (odometry_.heading_unwrapped_rad() - segment_start_heading_rad_);
+            goal_heading_rad_ + seg.angle_rad - odometry_.heading_unwrapped_rad();
         finished = std::abs(remaining) < kTurnTolerance_rad ||
                    (seg.angle_rad >= 0.0 ? remaining < 0.0 : remaining > 0.0);
         omega = std::clamp(kApproachGain_1_s * remaining, -kTurnRate_rad_s, kTurnRate_rad_s);
@@ -62,6 +57,11 @@ WheelCommand ScriptedController::Command(const SensorFrame& latest) {
         break;
     }
     if (finished) {
+      if (seg.kind == ScriptSegment::Kind::kDrive) {
+        goal_position_ = goal_position_ + seg.distance_m * UnitVector(goal_heading_rad_);
+      } else if (seg.kind == ScriptSegment::Kind::kTurn) {
+        goal_heading_rad_ += seg.angle_rad;
+      }
       ++current_;
       started_ = false;
       continue;

@@ -19,15 +19,16 @@ class ScriptedController : public Controller {
   std::size_t current_segment() const { return current_; }
 
  private:
-  void StartSegment(double time_s);
 
   ControllerDef def_;
   worlds::RobotDef robot_;
   TickOdometry odometry_;
   std::size_t current_{0};
   bool started_{false};
-  Pose2 segment_start_{};
-  double segment_start_heading_rad_{0.0};
+  // Targets chain from segment to segment (not from where the last one happened to stop),
+  // so a small overshoot at the end of one segment does not accumulate.
+  Vec2 goal_position_{};               // odometry frame
+  double goal_heading_rad_{0.0};       // unwrapped
   double segment_start_time_s_{0.0};
 };
 

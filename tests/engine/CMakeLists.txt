@@ -1,3 +1,7 @@
 irslam_test(NAME engine_test
-  SOURCES ir_sensor_test.cc kinematics_test.cc slip_test.cc
+  SOURCES controller_test.cc determinism_test.cc ir_sensor_test.cc kinematics_test.cc slip_test.cc
+  LIBS irslam::engine)
+# Ten simulated minutes of wall following in every shipped world.
+irslam_test(NAME engine_wall_follow_test
+  SOURCES wall_follow_test.cc
   LIBS irslam::engine)

@@ -239,8 +239,8 @@ TEST(IrSensorTest, BeamLabelsNameTheTrueWallHit) {
   EXPECT_NEAR(side.true_range_m, 0.5 - w.robot.radius_m, 1e-5);
   ASSERT_GE(side.true_wall, 0);
   const worlds::TrueWall& wall = sim.true_map().walls.at(side.true_wall);
-  EXPECT_NEAR(wall.a.y, 0.0, 1e-9);
-  EXPECT_NEAR(wall.b.y, 0.0, 1e-9);
+  EXPECT_NEAR(wall.a.y, 0.0, 1e-6);  // the true map's union is exact to ~1e-7 m
+  EXPECT_NEAR(wall.b.y, 0.0, 1e-6);
 }
 
 TEST(IrSensorTest, CircleObstacleIsLabelledClutter) {
