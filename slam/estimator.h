@@ -16,6 +16,7 @@
 #include "slam/delayed_wall_init.h"
 #include "slam/range_prediction.h"
 #include "slam/robot_model.h"
+#include "slam/scenario_options.h"
 
 namespace irslam::slam {
 
@@ -79,6 +80,7 @@ struct EstimatorDef {
   double max_incidence_rad{kDefaultMaxIncidenceRad};
   WallInitOptions wall_init;
   bool oracle_corners{true};       // initialise right-angle corners from a mapped wall
+  ScenarioOptions scenario;        // --association scenario (SPEC §5.5)
 };
 
 // Dead reckoning from the same ticks, with its propagated covariance (name "none").
