@@ -373,6 +373,58 @@ bool ChainCrossesItself(const std::vector<Vec2>& pts, bool closed) {
   return false;
 }
 
+// A wall end that meets nothing (no other piece's end, no other piece's side) but passes a
+// junction with another piece less than max_trim before it overshoots that wall: the stub
+// would be a wall shorter than the sensors resolve. Such ends are pulled back to the junction.
+void TrimOvershoots(std::vector<Seg>& pieces, double tol, double max_trim) {
+  const std::vector<Seg> before = pieces;
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const Seg own = before[i];
+    const double len = Distance(own.a, own.b);
+    const Vec2 dir = (own.b - own.a) / len;
+    // Junction parameters along this piece: other pieces' ends on it, and crossings.
+    std::vector<double> junctions;
+    bool a_anchored = false, b_anchored = false;
+    for (std::size_t j = 0; j < before.size(); ++j) {
+      if (j == i) continue;
+      const Seg& o = before[j];
+      for (Vec2 p : {own.a, own.b}) {
+        const bool anchored = Distance(p, o.a) <= tol || Distance(p, o.b) <= tol ||
+                              PointSegmentDistance(p, o.a, o.b) <= tol;
+        if (anchored) (p == own.a ? a_anchored : b_anchored) = true;
+      }
+      for (Vec2 p : {o.a, o.b}) {
+        if (PointSegmentDistance(p, own.a, own.b) <= tol) junctions.push_back(Dot(p - own.a, dir));
+      }
+      const Vec2 od = o.b - o.a;
+      const double denom = Cross(dir, od);
+      if (std::abs(denom) > 1e-9 * Norm(od)) {
+        const double t = Cross(o.a - own.a, od) / denom;   // along own
+        const double u = Cross(o.a - own.a, dir) / denom;  // along o, 0…1
+        if (t > 0.0 && t < len && u > 0.0 && u < 1.0) junctions.push_back(t);
+      }
+    }
+    // Pull each loose end back to the junction nearest to it.
+    double t0 = 0.0, t1 = len;
+    if (!a_anchored) {
+      double nearest = len;
+      for (double t : junctions) {
+        if (t > 1e-9 && t <= max_trim) nearest = std::min(nearest, t);
+      }
+      if (nearest < len) t0 = nearest;
+    }
+    if (!b_anchored) {
+      double nearest = t0;
+      for (double t : junctions) {
+        if (len - t > 1e-9 && len - t <= max_trim && t > t0) nearest = std::max(nearest, t);
+      }
+      if (nearest > t0) t1 = nearest;
+    }
+    pieces[i] = {own.a + t0 * dir, own.a + t1 * dir};
+  }
+  std::erase_if(pieces, [&](const Seg& w) { return Distance(w.a, w.b) < 1e-9; });
+}
+
 // Joins pieces whose endpoints meet exactly two at a time (within tol) into polylines and
 // extends every other end that meets a non-collinear piece by `ext` (square L/X corners).
 std::vector<WallDef> ChainWalls(const std::vector<Seg>& pieces, double tol, double ext) {
@@ -456,6 +508,52 @@ std::vector<WallDef> ChainWalls(const std::vector<Seg>& pieces, double tol, doub
     out.push_back(std::move(def));
   }
   return out;
+}
+
+// True when two wall boxes of thickness t would touch exactly — parallel centre lines t
+// apart, or a wall's end cap flush on another wall's face — without overlapping. Unions of
+// exactly touching boxes are where Boost.Geometry's overlay is fragile (a hole can be lost),
+// and mm-rounded plans produce them: a double wall drawn 4 px apart at 40 px/m.
+bool HasTouchingWalls(const std::vector<WallDef>& walls, double t) {
+  struct S {
+    Vec2 a, b;
+    bool a_free, b_free;  // the polyline ends here (a flat end cap)
+  };
+  std::vector<S> segs;
+  for (const WallDef& w : walls) {
+    const std::size_t n = w.points.size();
+    const std::size_t m = w.closed ? n : n - 1;
+    for (std::size_t i = 0; i < m; ++i) {
+      segs.push_back({w.points[i], w.points[(i + 1) % n], !w.closed && i == 0,
+                      !w.closed && i + 1 == n - 1});
+    }
+  }
+  constexpr double kEps = 2e-4;
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    const Vec2 di = (segs[i].b - segs[i].a) / Distance(segs[i].a, segs[i].b);
+    const double li = Distance(segs[i].a, segs[i].b);
+    for (std::size_t j = 0; j < segs.size(); ++j) {
+      if (i == j) continue;
+      const Vec2 dj = (segs[j].b - segs[j].a) / Distance(segs[j].a, segs[j].b);
+      auto along = [&](Vec2 p) { return Dot(p - segs[i].a, di); };
+      auto off = [&](Vec2 p) { return std::abs(Cross(di, p - segs[i].a)); };
+      if (std::abs(Cross(di, dj)) < 1e-9) {
+        const double lo = std::min(along(segs[j].a), along(segs[j].b));
+        const double hi = std::max(along(segs[j].a), along(segs[j].b));
+        if (std::abs(off(segs[j].a) - t) < kEps && std::min(hi, li) - std::max(lo, 0.0) > -t) {
+          return true;
+        }
+      } else {
+        for (const auto& [p, free] : {std::pair{segs[j].a, segs[j].a_free},
+                                      std::pair{segs[j].b, segs[j].b_free}}) {
+          if (!free) continue;
+          const double u = along(p);
+          if (std::abs(off(p) - 0.5 * t) < kEps && u > -0.5 * t && u < li + 0.5 * t) return true;
+        }
+      }
+    }
+  }
+  return false;
 }
 
 double RoundMm(double v) {
@@ -735,6 +833,8 @@ World ImportR2vPlan(const R2vPlan& plan, const R2vImportOptions& options,
     }
   }
 
+  TrimOvershoots(pieces_m, 0.5 / s, half_t + 0.05);
+
   // --- Walls of the world: chains of pieces meeting two at a time become polylines (their
   // joints are mitred by the solid); at other junctions an end meeting a non-collinear piece
   // is extended by half a thickness so that L corners are square.
@@ -747,10 +847,18 @@ World ImportR2vPlan(const R2vPlan& plan, const R2vImportOptions& options,
       << "MIT licence)";
     world.description = d.str();
   }
-  for (WallDef& def : ChainWalls(pieces_m, 0.5 / s, half_t)) {
-    for (Vec2& p : def.points) p = RoundMm(p);
-    def.thickness_m = options.wall_thickness_m;
-    world.walls.push_back(std::move(def));
+  // The thickness asked for, unless some walls would touch exactly: then 1 mm more, up to
+  // 5 mm (reported), so that every pair of boxes either overlaps or leaves a gap.
+  for (int k = 0; k <= 5; ++k) {
+    const double thickness = options.wall_thickness_m + 0.001 * k;
+    world.walls.clear();
+    for (WallDef& def : ChainWalls(pieces_m, 0.5 / s, 0.5 * thickness)) {
+      for (Vec2& p : def.points) p = RoundMm(p);
+      def.thickness_m = thickness;
+      world.walls.push_back(std::move(def));
+    }
+    report.wall_thickness_m = thickness;
+    if (!HasTouchingWalls(world.walls, thickness)) break;
   }
   report.walls_written = static_cast<int>(world.walls.size());
 
@@ -791,8 +899,8 @@ World ImportR2vPlan(const R2vPlan& plan, const R2vImportOptions& options,
       best_seen = spot;
       best_seen_face = f;
     }
-    // The mm rounding of the start moves it by < 1 mm.
-    if (spot.clearance_m >= needed + 0.001) {
+    // The mm rounding of the start moves it by < 1 mm, a thickness nudge (below) by 2.5 mm.
+    if (spot.clearance_m >= needed + 0.004) {
       world.start = {RoundMm(spot.p.x), RoundMm(spot.p.y), 0.0};
       report.start_room = face_label[f];
       report.start_clearance_m = spot.clearance_m;

@@ -62,6 +62,8 @@ struct R2vImportReport {
   int fixtures{0};          // fixture obstacles written (keep_fixtures)
   std::string start_room;   // label of the room holding the start ("" when unlabelled)
   double start_clearance_m{0.0};  // distance from the start to the nearest solid
+  double wall_thickness_m{0.0};   // thickness written: the option's, or up to 5 mm more when
+                                  // walls would otherwise touch exactly (see r2v_import.cc)
 };
 
 enum class R2vKind { kWall, kDoor, kRoomLabel, kFixture };

@@ -208,6 +208,22 @@ TEST(R2vImportTest, FixturesBecomeBoxObstacles) {
   EXPECT_EQ(corners, expected);
 }
 
+TEST(R2vImportTest, NudgesThicknessWhenDoubleWallWouldTouchExactly) {
+  // Two partitions 10 px = 0.10 m apart: 0.10 m thick boxes would touch along a line.
+  const std::string plan = HandPlan() + Line(0, 150, 240, 150, "wall") +
+                           Line(0, 160, 240, 160, "wall");
+  R2vImportOptions options;
+  options.px_per_m = 100.0;
+  R2vImportReport report;
+  const World world = ImportR2vPlan(ParseR2vPlan(plan, "double.txt"), options, &report);
+  EXPECT_DOUBLE_EQ(report.wall_thickness_m, 0.101);
+  for (const WallDef& w : world.walls) EXPECT_DOUBLE_EQ(w.thickness_m, 0.101);
+  EXPECT_NO_THROW(ComputeTrueMap(world));
+  R2vImportReport plain;
+  ImportR2vPlan(ParseR2vPlan(HandPlan(), "hand.txt"), options, &plain);
+  EXPECT_DOUBLE_EQ(plain.wall_thickness_m, 0.10);
+}
+
 TEST(R2vImportTest, CoordinatesAreRoundedToMillimetres) {
   R2vImportOptions options;
   options.px_per_m = 37.3;
