@@ -1,15 +1,14 @@
 #include "worlds/true_map.h"
 
 #include <algorithm>
-#include <cmath>
-#include <limits>
-#include <sstream>
-#include <string>
-
 #include <boost/geometry.hpp>
 #include <boost/geometry/geometries/multi_point.hpp>
 #include <boost/geometry/geometries/point_xy.hpp>
 #include <boost/geometry/geometries/polygon.hpp>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
 
 #include "core/angle.h"
 #include "worlds/world_error.h"
@@ -64,7 +63,8 @@ std::vector<BPolygon> WallPieces(const WallDef& wall) {
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (!wall.closed && (i == 0 || i == n - 1)) continue;
-    const Vec2 prev = wall.points[(i + n - 1) % n], v = wall.points[i], next = wall.points[(i + 1) % n];
+    const Vec2 prev = wall.points[(i + n - 1) % n], v = wall.points[i],
+               next = wall.points[(i + 1) % n];
     const Vec2 d1 = (v - prev) / Norm(v - prev), d2 = (next - v) / Norm(next - v);
     const Vec2 n1 = Perp(d1), n2 = Perp(d2);
     const double turn = std::atan2(Cross(d1, d2), Dot(d1, d2));
@@ -109,8 +109,9 @@ BMulti Union(const std::vector<BPolygon>& pieces, const std::string& file) {
       level = std::move(next);
     }
   } catch (const bg::exception& e) {
-    throw WorldError(file + ": /walls: expected wall and obstacle geometry Boost.Geometry can unite, got " +
-                     "a degenerate configuration (" + e.what() + ")");
+    throw WorldError(
+        file + ": /walls: expected wall and obstacle geometry Boost.Geometry can unite, got " +
+        "a degenerate configuration (" + e.what() + ")");
   }
   return level.empty() ? BMulti{} : level.front();
 }
@@ -140,7 +141,8 @@ std::string FormatPoint(Vec2 p) {
 std::vector<Vec2> CleanRing(const BRing& ring, bool reverse) {
   std::vector<Vec2> points;
   for (const BPoint& p : ring) points.push_back(FromB(p));
-  if (points.size() > 1 && Distance(points.front(), points.back()) <= kMergeDistance_m) points.pop_back();
+  if (points.size() > 1 && Distance(points.front(), points.back()) <= kMergeDistance_m)
+    points.pop_back();
   if (reverse) std::reverse(points.begin(), points.end());
   bool changed = true;
   while (changed && points.size() > 3) {
@@ -163,7 +165,10 @@ std::vector<Vec2> CleanRing(const BRing& ring, bool reverse) {
   }
   // Start at the lowest vertex (then leftmost), so that the order does not depend on how
   // the union happened to emit the ring.
-  auto key = [](Vec2 p) { return std::make_pair(std::llround(p.y / kMergeDistance_m), std::llround(p.x / kMergeDistance_m)); };
+  auto key = [](Vec2 p) {
+    return std::make_pair(std::llround(p.y / kMergeDistance_m),
+                          std::llround(p.x / kMergeDistance_m));
+  };
   const auto first = std::min_element(points.begin(), points.end(),
                                       [&](Vec2 a, Vec2 b) { return key(a) < key(b); });
   std::rotate(points.begin(), first, points.end());
@@ -193,7 +198,8 @@ std::vector<std::vector<Vec2>> FreeFaceLoops(const World& world, const BMulti& s
   const std::string file = FileOf(world);
   if (bg::covered_by(start, solid)) {
     throw WorldError(file + ": /start: expected a start pose in free space, got " +
-                     FormatPoint(world.start.translation()) + " inside solid geometry (a wall or obstacle)");
+                     FormatPoint(world.start.translation()) +
+                     " inside solid geometry (a wall or obstacle)");
   }
   // The innermost hole of the solid that holds the start bounds its face.
   int owner = -1, hole_index = -1;
@@ -224,7 +230,8 @@ std::vector<std::vector<Vec2>> FreeFaceLoops(const World& world, const BMulti& s
   // Islands: solid pieces inside the face's outer ring that no other such piece encloses.
   std::vector<std::size_t> inside;
   for (std::size_t i = 0; i < solid.size(); ++i) {
-    if (static_cast<int>(i) != owner && InsideRing(face_outer, solid[i].outer().front())) inside.push_back(i);
+    if (static_cast<int>(i) != owner && InsideRing(face_outer, solid[i].outer().front()))
+      inside.push_back(i);
   }
   std::vector<std::vector<Vec2>> islands;
   for (std::size_t i : inside) {
@@ -238,9 +245,10 @@ std::vector<std::vector<Vec2>> FreeFaceLoops(const World& world, const BMulti& s
     // An outer ring runs counter-clockwise around solid; reversed, free space is on its left.
     if (!nested) islands.push_back(CleanRing(solid[i].outer(), /*reverse=*/true));
   }
-  std::sort(islands.begin(), islands.end(), [](const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
-    return std::make_pair(a.front().y, a.front().x) < std::make_pair(b.front().y, b.front().x);
-  });
+  std::sort(
+      islands.begin(), islands.end(), [](const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+        return std::make_pair(a.front().y, a.front().x) < std::make_pair(b.front().y, b.front().x);
+      });
   for (auto& island : islands) loops.push_back(std::move(island));
   return loops;
 }
@@ -268,11 +276,13 @@ std::vector<SolidPolygon> ComputeSolid(const World& world) {
     for (BPolygon& p : WallPieces(wall)) pieces.push_back(std::move(p));
   }
   for (const ObstacleDef& obstacle : world.obstacles) {
-    pieces.push_back(obstacle.is_circle() ? CirclePolygon(*obstacle.circle_center, obstacle.circle_radius_m)
-                                          : MakePolygon(obstacle.polygon));
+    pieces.push_back(obstacle.is_circle()
+                         ? CirclePolygon(*obstacle.circle_center, obstacle.circle_radius_m)
+                         : MakePolygon(obstacle.polygon));
   }
   std::vector<SolidPolygon> solid;
-  for (const BPolygon& polygon : Union(pieces, FileOf(world))) solid.push_back(ToSolidPolygon(polygon));
+  for (const BPolygon& polygon : Union(pieces, FileOf(world)))
+    solid.push_back(ToSolidPolygon(polygon));
   return solid;
 }
 
@@ -327,8 +337,8 @@ void ValidateWorldGeometry(const World& world) {
     if (!obstacle.is_circle()) continue;
     const double d = Distance(start, *obstacle.circle_center) - obstacle.circle_radius_m;
     if (d <= 0.0) {
-      throw WorldError(file + ": /start: expected a start pose in free space, got " + FormatPoint(start) +
-                       " inside a circle obstacle");
+      throw WorldError(file + ": /start: expected a start pose in free space, got " +
+                       FormatPoint(start) + " inside a circle obstacle");
     }
     clearance_m = std::min(clearance_m, d);
   }

@@ -15,24 +15,24 @@ namespace irslam::worlds {
 
 // A true wall: one boundary edge from `a` to `b`; free space lies to the left of a→b.
 struct TrueWall {
-  int index{0};      // position in TrueMap::walls
-  int loop{0};       // which boundary ring (0 = outer ring, ≥1 = islands)
-  Vec2 a, b;         // endpoints, m
+  int index{0};         // position in TrueMap::walls
+  int loop{0};          // which boundary ring (0 = outer ring, ≥1 = islands)
+  Vec2 a, b;            // endpoints, m
   double phi_rad{0.0};  // direction of a→b, in (−π, π]
-  double r_m{0.0};      // n(φ)·a with n(φ) = (−sin φ, cos φ): signed line offset (SPEC §5.2)
+  double r_m{0.0};  // n(φ)·a with n(φ) = (−sin φ, cos φ): signed line offset (SPEC §5.2)
   double length_m() const;
 };
 
 // A true corner: a boundary vertex where wall `wall_in` ends and `wall_out` begins.
 struct TrueCorner {
   int index{0};
-  int loop{0};            // boundary ring, as TrueWall::loop
-  Vec2 p;                 // vertex, m
-  int wall_in{0};         // index of the edge arriving at p
-  int wall_out{0};        // index of the edge leaving p
-  bool concave{false};    // boundary turns left (inside corner of a room)
+  int loop{0};              // boundary ring, as TrueWall::loop
+  Vec2 p;                   // vertex, m
+  int wall_in{0};           // index of the edge arriving at p
+  int wall_out{0};          // index of the edge leaving p
+  bool concave{false};      // boundary turns left (inside corner of a room)
   bool right_angle{false};  // turn of ±90° within kRightAngleTolerance
-  double turn_rad{0.0};   // signed turn from wall_in to wall_out, > 0 = left (concave)
+  double turn_rad{0.0};     // signed turn from wall_in to wall_out, > 0 = left (concave)
   // Corner-feature orientation of SPEC §5.2: segment A along φ_c, segment B along φ_c + π/2,
   // quadrant {c + a·u(φ_c) + b·u(φ_c+π/2) : a, b ≥ 0} is free (concave) or solid (convex).
   // Defined for right-angle corners.

@@ -4,10 +4,9 @@
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string_view>
-
-#include <nlohmann/json.hpp>
 
 #include "core/angle.h"
 #include "worlds/polygon.h"
@@ -256,7 +255,8 @@ class Reader {
     if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
       Fail(path, "expected " + what + ", got " + Describe(v));
     }
-    return {Number(v[0], Child(path, 0), "x in metres"), Number(v[1], Child(path, 1), "y in metres")};
+    return {Number(v[0], Child(path, 0), "x in metres"),
+            Number(v[1], Child(path, 1), "y in metres")};
   }
 
   std::vector<Vec2> Points(const Json& v, const std::string& path, std::size_t min_points,
@@ -301,12 +301,13 @@ class Reader {
     Optional(v, path, "closed", wall.closed,
              [&](const Json& x, const std::string& p) { return Bool(x, p, "closed"); });
     const std::string points_path = Child(path, "points");
-    wall.points = Points(Require(v, path, "points", "a polyline [[x, y], ...]"), points_path,
-                         wall.closed ? 3 : 2,
-                         wall.closed ? "a closed polyline [[x, y], ...]" : "a polyline [[x, y], ...]");
+    wall.points = Points(
+        Require(v, path, "points", "a polyline [[x, y], ...]"), points_path, wall.closed ? 3 : 2,
+        wall.closed ? "a closed polyline [[x, y], ...]" : "a polyline [[x, y], ...]");
     for (std::size_t i = 1; i < wall.points.size(); ++i) {
       if (wall.points[i] == wall.points[i - 1]) {
-        Fail(Child(points_path, i), "expected a point distinct from the previous one, got a repeat");
+        Fail(Child(points_path, i),
+             "expected a point distinct from the previous one, got a repeat");
       }
     }
     if (wall.closed) {
@@ -338,8 +339,8 @@ class Reader {
     const Json& circle = v["circle"];
     ExpectObject(circle, circle_path, "a circle {\"center\": [x, y], \"radius\": r}");
     CheckKeys(circle, circle_path, {"center", "radius"});
-    obstacle.circle_center =
-        Point(Require(circle, circle_path, "center", "[x, y] in metres"), Child(circle_path, "center"));
+    obstacle.circle_center = Point(Require(circle, circle_path, "center", "[x, y] in metres"),
+                                   Child(circle_path, "center"));
     obstacle.circle_radius_m = Positive(Require(circle, circle_path, "radius", "radius in metres"),
                                         Child(circle_path, "radius"), "radius in metres");
     return obstacle;
@@ -355,7 +356,8 @@ class Reader {
     if (v.contains("patches")) {
       const std::string patches_path = Child(path, "patches");
       const Json& patches = v["patches"];
-      if (!patches.is_array()) Fail(patches_path, "expected an array of patches, got " + Describe(patches));
+      if (!patches.is_array())
+        Fail(patches_path, "expected an array of patches, got " + Describe(patches));
       for (std::size_t i = 0; i < patches.size(); ++i) {
         const std::string p = Child(patches_path, i);
         const Json& patch = patches[i];
@@ -363,9 +365,11 @@ class Reader {
         CheckKeys(patch, p, {"name", "polygon", "friction"});
         FloorPatch fp;
         fp.name = "patch " + std::to_string(i);
-        Optional(patch, p, "name", fp.name,
-                 [&](const Json& x, const std::string& q) { return String(x, q, "a name string"); });
-        fp.polygon = Polygon(Require(patch, p, "polygon", "a polygon [[x, y], ...]"), Child(p, "polygon"));
+        Optional(patch, p, "name", fp.name, [&](const Json& x, const std::string& q) {
+          return String(x, q, "a name string");
+        });
+        fp.polygon =
+            Polygon(Require(patch, p, "polygon", "a polygon [[x, y], ...]"), Child(p, "polygon"));
         fp.friction = InRange(Require(patch, p, "friction", "friction coefficient in [0, 2]"),
                               Child(p, "friction"), "friction coefficient", 0.0, 2.0);
         floor.patches.push_back(std::move(fp));
@@ -390,21 +394,22 @@ class Reader {
 
   IrSensorDef Sensor(const Json& v, const std::string& path, double robot_radius_m) const {
     ExpectObject(v, path, "a sensor object");
-    CheckKeys(v, path, {"x", "y", "heading_deg", "min_range", "max_range", "noise_rel", "dropout",
-                        "fan_rays", "fan_aperture_deg"});
+    CheckKeys(v, path,
+              {"x", "y", "heading_deg", "min_range", "max_range", "noise_rel", "dropout",
+               "fan_rays", "fan_aperture_deg"});
     IrSensorDef s;
     s.robot_from_sensor.x = Number(Require(v, path, "x", "mount x in metres (robot frame)"),
                                    Child(path, "x"), "mount x in metres");
     s.robot_from_sensor.y = Number(Require(v, path, "y", "mount y in metres (robot frame)"),
                                    Child(path, "y"), "mount y in metres");
-    s.robot_from_sensor.theta_rad = WrapAngle(DegToRad(
-        Number(Require(v, path, "heading_deg", "beam heading in degrees (robot frame)"),
-               Child(path, "heading_deg"), "beam heading in degrees")));
+    s.robot_from_sensor.theta_rad = WrapAngle(
+        DegToRad(Number(Require(v, path, "heading_deg", "beam heading in degrees (robot frame)"),
+                        Child(path, "heading_deg"), "beam heading in degrees")));
     const double mount_radius = std::hypot(s.robot_from_sensor.x, s.robot_from_sensor.y);
     if (mount_radius > robot_radius_m * (1.0 + 1e-9) + 1e-9) {
       Fail(path, "expected the mount point within the robot body (radius " +
-                     FormatNumber(robot_radius_m) + " m), got one at " + FormatNumber(mount_radius) +
-                     " m from the centre");
+                     FormatNumber(robot_radius_m) + " m), got one at " +
+                     FormatNumber(mount_radius) + " m from the centre");
     }
     auto positive = [&](const std::string& what) {
       return [&, what](const Json& x, const std::string& p) { return Positive(x, p, what); };
@@ -412,8 +417,9 @@ class Reader {
     Optional(v, path, "min_range", s.min_range_m, positive("min_range in metres"));
     Optional(v, path, "max_range", s.max_range_m, positive("max_range in metres"));
     if (!(s.max_range_m > s.min_range_m)) {
-      Fail(Child(path, "max_range"), "expected max_range > min_range (" + FormatNumber(s.min_range_m) +
-                                         " m), got " + FormatNumber(s.max_range_m));
+      Fail(Child(path, "max_range"), "expected max_range > min_range (" +
+                                         FormatNumber(s.min_range_m) + " m), got " +
+                                         FormatNumber(s.max_range_m));
     }
     Optional(v, path, "noise_rel", s.noise_rel, [&](const Json& x, const std::string& p) {
       return InRange(x, p, "relative noise sigma/d", 0.0, 1.0);
@@ -436,9 +442,10 @@ class Reader {
 
   RobotDef Robot(const Json& v, const std::string& path) const {
     ExpectObject(v, path, "a robot object");
-    CheckKeys(v, path, {"radius", "mass", "wheel_base", "wheel_radius", "encoder_counts_per_rev",
-                        "max_speed", "cruise_speed", "motor_torque_limit", "wheel_inertia",
-                        "caster_weight_fraction", "sensor_rate_hz", "encoder_rate_hz", "sensors"});
+    CheckKeys(v, path,
+              {"radius", "mass", "wheel_base", "wheel_radius", "encoder_counts_per_rev",
+               "max_speed", "cruise_speed", "motor_torque_limit", "wheel_inertia",
+               "caster_weight_fraction", "sensor_rate_hz", "encoder_rate_hz", "sensors"});
     RobotDef r;
     auto positive = [&](const std::string& what) {
       return [&, what](const Json& x, const std::string& p) { return Positive(x, p, what); };
@@ -451,12 +458,14 @@ class Reader {
              positive("encoder counts per wheel revolution"));
     Optional(v, path, "max_speed", r.max_speed_m_s, positive("top speed in m/s"));
     Optional(v, path, "cruise_speed", r.cruise_speed_m_s, positive("cruise speed in m/s"));
-    Optional(v, path, "motor_torque_limit", r.motor_torque_limit_n_m, positive("motor torque limit in N·m"));
+    Optional(v, path, "motor_torque_limit", r.motor_torque_limit_n_m,
+             positive("motor torque limit in N·m"));
     Optional(v, path, "wheel_inertia", r.wheel_inertia_kg_m2, positive("wheel inertia in kg·m²"));
     Optional(v, path, "caster_weight_fraction", r.caster_weight_fraction,
              [&](const Json& x, const std::string& p) {
                const double f = InRange(x, p, "caster weight fraction", 0.0, 1.0);
-               if (f >= 1.0) Fail(p, "expected caster weight fraction < 1 (the wheels need weight), got 1");
+               if (f >= 1.0)
+                 Fail(p, "expected caster weight fraction < 1 (the wheels need weight), got 1");
                return f;
              });
     Optional(v, path, "sensor_rate_hz", r.sensor_rate_hz, positive("sensor rate in Hz"));
@@ -474,7 +483,8 @@ class Reader {
     if (v.contains("sensors")) {
       const std::string sensors_path = Child(path, "sensors");
       const Json& sensors = v["sensors"];
-      if (!sensors.is_array()) Fail(sensors_path, "expected an array of sensors, got " + Describe(sensors));
+      if (!sensors.is_array())
+        Fail(sensors_path, "expected an array of sensors, got " + Describe(sensors));
       for (std::size_t i = 0; i < sensors.size(); ++i) {
         r.sensors.push_back(Sensor(sensors[i], Child(sensors_path, i), r.radius_m));
       }
@@ -493,16 +503,19 @@ class Reader {
     });
     const Json& walls = Require(root, "/", "walls", "an array of walls");
     if (!walls.is_array()) Fail("/walls", "expected an array of walls, got " + Describe(walls));
-    for (std::size_t i = 0; i < walls.size(); ++i) world.walls.push_back(Wall(walls[i], Child("/walls", i)));
+    for (std::size_t i = 0; i < walls.size(); ++i)
+      world.walls.push_back(Wall(walls[i], Child("/walls", i)));
     if (root.contains("obstacles")) {
       const Json& obstacles = root["obstacles"];
-      if (!obstacles.is_array()) Fail("/obstacles", "expected an array of obstacles, got " + Describe(obstacles));
+      if (!obstacles.is_array())
+        Fail("/obstacles", "expected an array of obstacles, got " + Describe(obstacles));
       for (std::size_t i = 0; i < obstacles.size(); ++i) {
         world.obstacles.push_back(Obstacle(obstacles[i], Child("/obstacles", i)));
       }
     }
     if (root.contains("floor")) world.floor = Floor(root["floor"], "/floor");
-    world.start = Start(Require(root, "/", "start", "a start pose {\"x\", \"y\", \"heading_deg\"}"), "/start");
+    world.start = Start(Require(root, "/", "start", "a start pose {\"x\", \"y\", \"heading_deg\"}"),
+                        "/start");
     if (root.contains("robot")) world.robot = Robot(root["robot"], "/robot");
     if (world.robot.sensors.empty()) world.robot.sensors = DefaultSensors(world.robot.radius_m);
     world.source_path = file_;
@@ -518,8 +531,10 @@ Json ParseJson(const std::string& text, const std::string& source_name) {
   TrackingSax sax(root);
   const bool ok = Json::sax_parse(text, &sax, Json::input_format_t::json, /*strict=*/true);
   if (!ok) {
-    const auto [line, column] = LineColumn(text, sax.error_position() == 0 ? 0 : sax.error_position() - 1);
-    std::string message = source_name + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
+    const auto [line, column] =
+        LineColumn(text, sax.error_position() == 0 ? 0 : sax.error_position() - 1);
+    std::string message =
+        source_name + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
     if (sax.error_id() == 406) {  // out_of_range.406: a number that overflows a double
       message += sax.error_path() + ": expected a finite number, got " + sax.error_token();
     } else {

@@ -3,12 +3,12 @@
 // checked against hand-computed answers for the shipped L-room and furniture room.
 #include "worlds/true_map.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/angle.h"
 #include "worlds/world_error.h"
@@ -43,7 +43,8 @@ struct ExpectedCorner {
 };
 
 // Checks one loop: walls run vertex k → k+1, corner k sits at vertex k between wall k−1 and k.
-void ExpectLoop(const TrueMap& map, int loop, int first, const std::vector<ExpectedCorner>& expected) {
+void ExpectLoop(const TrueMap& map, int loop, int first,
+                const std::vector<ExpectedCorner>& expected) {
   const int n = static_cast<int>(expected.size());
   for (int k = 0; k < n; ++k) {
     SCOPED_TRACE("loop " + std::to_string(loop) + " vertex " + std::to_string(k));
@@ -158,7 +159,8 @@ TEST(TrueMapTest, SolidKeepsTableLegsAsPolygons) {
   for (const SolidPolygon& s : solid) {
     with_hole += s.holes.size() == 1 ? 1 : 0;
     double area = 0;
-    for (std::size_t i = 0; i < s.outer.size(); ++i) area += Cross(s.outer[i], s.outer[(i + 1) % s.outer.size()]);
+    for (std::size_t i = 0; i < s.outer.size(); ++i)
+      area += Cross(s.outer[i], s.outer[(i + 1) % s.outer.size()]);
     area *= 0.5;
     EXPECT_GT(area, 0.0) << "outer rings run counter-clockwise";
     if (std::abs(area - kPi * 0.025 * 0.025) < 0.01 * kPi * 0.025 * 0.025) ++legs;
@@ -176,7 +178,8 @@ TEST(TrueMapTest, SpecExampleGivesIslandsForTheObstacleAndTheStubWall) {
     "obstacles": [
       { "polygon": [[3.6, 0.6], [4.2, 0.6], [4.2, 1.0], [3.6, 1.0]] },
       { "circle": { "center": [1.0, 1.2], "radius": 0.03 } } ],
-    "start": { "x": 0.6, "y": 0.6, "heading_deg": 0 } })", "spec.json");
+    "start": { "x": 0.6, "y": 0.6, "heading_deg": 0 } })",
+                                 "spec.json");
   const TrueMap map = ComputeTrueMap(world);
   ASSERT_EQ(map.walls.size(), 6u + 4u + 4u);
   // Room: centre line at the integers, free space 0.05 m inside it.
@@ -203,7 +206,9 @@ TEST(TrueMapTest, RotatedClosedWallHasCleanMitredCornersOnBothSides) {
   // origin: every joint is a mitre, so the inside (free, concave) and the outside of the
   // square (an island: convex) both have exactly four right-angle corners at ±h offsets.
   const double a = DegToRad(30);
-  auto rot = [&](double x, double y) { return Vec2{std::cos(a) * x - std::sin(a) * y, std::sin(a) * x + std::cos(a) * y}; };
+  auto rot = [&](double x, double y) {
+    return Vec2{std::cos(a) * x - std::sin(a) * y, std::sin(a) * x + std::cos(a) * y};
+  };
   World world;
   world.name = "rotated";
   world.walls.push_back({{rot(-3, -3), rot(3, -3), rot(3, 3), rot(-3, 3)}, true, 0.2});
@@ -215,9 +220,10 @@ TEST(TrueMapTest, RotatedClosedWallHasCleanMitredCornersOnBothSides) {
   for (const TrueCorner& c : map.corners) {
     EXPECT_TRUE(c.right_angle) << c.index;
     (c.concave ? concave : convex)++;
-    const std::vector<Vec2> expected = map.walls[c.wall_out].loop == 0
-                                           ? std::vector<Vec2>{rot(-2.9, -2.9), rot(2.9, -2.9), rot(2.9, 2.9), rot(-2.9, 2.9)}
-                                           : std::vector<Vec2>{rot(-0.1, -0.1), rot(1.1, -0.1), rot(1.1, 1.1), rot(-0.1, 1.1)};
+    const std::vector<Vec2> expected =
+        map.walls[c.wall_out].loop == 0
+            ? std::vector<Vec2>{rot(-2.9, -2.9), rot(2.9, -2.9), rot(2.9, 2.9), rot(-2.9, 2.9)}
+            : std::vector<Vec2>{rot(-0.1, -0.1), rot(1.1, -0.1), rot(1.1, 1.1), rot(-0.1, 1.1)};
     double nearest = 1e9;
     for (Vec2 e : expected) nearest = std::min(nearest, Distance(e, c.p));
     EXPECT_LT(nearest, 2e-6) << "corner " << c.index;
@@ -228,11 +234,11 @@ TEST(TrueMapTest, RotatedClosedWallHasCleanMitredCornersOnBothSides) {
 
 TEST(TrueMapTest, NearestTrueWallFindsTheWallUnderAHitPoint) {
   const TrueMap map = ComputeTrueMap(Shipped("rectangle"));
-  EXPECT_EQ(NearestTrueWall(map, {2.0, 0.01}), 0);        // bottom wall, 1 cm away
-  EXPECT_EQ(NearestTrueWall(map, {3.995, 0.01}), 1);      // right wall is 5 mm, bottom 1 cm
-  EXPECT_EQ(NearestTrueWall(map, {1.0, 3.0}), 2);         // on the top wall
-  EXPECT_EQ(NearestTrueWall(map, {2.0, 0.5}), -1);        // 0.5 m from every wall
-  EXPECT_EQ(NearestTrueWall(map, {2.0, 0.5}, 0.6), 0);    // within a wide tolerance
+  EXPECT_EQ(NearestTrueWall(map, {2.0, 0.01}), 0);      // bottom wall, 1 cm away
+  EXPECT_EQ(NearestTrueWall(map, {3.995, 0.01}), 1);    // right wall is 5 mm, bottom 1 cm
+  EXPECT_EQ(NearestTrueWall(map, {1.0, 3.0}), 2);       // on the top wall
+  EXPECT_EQ(NearestTrueWall(map, {2.0, 0.5}), -1);      // 0.5 m from every wall
+  EXPECT_EQ(NearestTrueWall(map, {2.0, 0.5}, 0.6), 0);  // within a wide tolerance
 }
 
 TEST(TrueMapTest, TwoRoomsShareOneLoopThroughTheDoorway) {
@@ -251,9 +257,15 @@ TEST(TrueMapTest, MergesCollinearConsecutiveEdges) {
   // The bottom wall given in three collinear pieces and the left one in two: still four walls.
   World world;
   world.name = "pieces";
-  world.walls.push_back({{{-0.05, -0.05}, {1.0, -0.05}, {2.5, -0.05}, {4.05, -0.05}, {4.05, 3.05},
-                          {-0.05, 3.05}, {-0.05, 1.0}},
-                         true, 0.1});
+  world.walls.push_back({{{-0.05, -0.05},
+                          {1.0, -0.05},
+                          {2.5, -0.05},
+                          {4.05, -0.05},
+                          {4.05, 3.05},
+                          {-0.05, 3.05},
+                          {-0.05, 1.0}},
+                         true,
+                         0.1});
   world.start = {1.0, 1.0, 0.0};
   const TrueMap map = ComputeTrueMap(world);
   ASSERT_EQ(map.walls.size(), 4u);
@@ -340,7 +352,8 @@ TEST(TrueMapTest, ShippedWorldsLeaveHalfAMetreForAWallFollowingRobot) {
     for (std::size_t i = 0; i < circles.size(); ++i) {
       const Vec2 ci = *circles[i]->circle_center;
       for (const TrueWall& w : map.walls) {
-        EXPECT_GE(SegmentDistance(ci, ci, w.a, w.b).distance_m - circles[i]->circle_radius_m, kMinGap_m);
+        EXPECT_GE(SegmentDistance(ci, ci, w.a, w.b).distance_m - circles[i]->circle_radius_m,
+                  kMinGap_m);
       }
       for (std::size_t j = i + 1; j < circles.size(); ++j) {
         EXPECT_GE(Distance(ci, *circles[j]->circle_center) - circles[i]->circle_radius_m -

@@ -2,14 +2,14 @@
 // every shipped world loads, and WorldToJson round-trips.
 #include "worlds/world_loader.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/angle.h"
 #include "worlds/true_map.h"
@@ -74,7 +74,9 @@ TEST_P(InvalidWorldTest, FailsNamingFilePathAndCause) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Fixtures, InvalidWorldTest, testing::ValuesIn(InvalidFixtureNames()),
-                         [](const testing::TestParamInfo<std::string>& info) { return info.param; });
+                         [](const testing::TestParamInfo<std::string>& info) {
+                           return info.param;
+                         });
 
 TEST(WorldLoaderTest, HasAtLeastTwentyInvalidFixtures) {
   EXPECT_GE(InvalidFixtureNames().size(), 20u);
@@ -107,7 +109,8 @@ TEST(WorldLoaderTest, ReadsTheSpecExampleIntoTypedStructs) {
     "floor": { "friction": 0.8,
       "patches": [ { "name": "wet tiles", "polygon": [[0.5, 2], [2, 2], [2, 2.6], [0.5, 2.6]], "friction": 0.1 } ] },
     "start": { "x": 0.6, "y": 0.6, "heading_deg": 90 }
-  })", "spec.json");
+  })",
+                                 "spec.json");
   EXPECT_EQ(world.name, "l-room");
   ASSERT_EQ(world.walls.size(), 2u);
   EXPECT_TRUE(world.walls[0].closed);
@@ -141,7 +144,8 @@ TEST(WorldLoaderTest, RobotBlockOverridesEveryNumber) {
                "sensor_rate_hz": 10, "encoder_rate_hz": 50,
                "sensors": [ { "x": 0.2, "y": 0, "heading_deg": 0, "min_range": 0.05, "max_range": 1.5,
                               "noise_rel": 0.05, "dropout": 0.01, "fan_rays": 3, "fan_aperture_deg": 2 } ] }
-  })", "robot.json");
+  })",
+                                 "robot.json");
   const RobotDef& r = world.robot;
   EXPECT_DOUBLE_EQ(r.radius_m, 0.2);
   EXPECT_DOUBLE_EQ(r.mass_kg, 4);
@@ -178,7 +182,8 @@ TEST(WorldLoaderTest, EmptySensorListMeansTheDefaultPairOnTheGivenBody) {
 }
 
 TEST(WorldLoaderTest, SuggestsTheClosestKeyForATypo) {
-  const std::string message = ParseErrorOf(R"({"name": "x", "walls": [], "strat": {"x": 0, "y": 0}})");
+  const std::string message =
+      ParseErrorOf(R"({"name": "x", "walls": [], "strat": {"x": 0, "y": 0}})");
   EXPECT_NE(message.find("inline.json: /strat: unknown key \"strat\" (did you mean \"start\"?)"),
             std::string::npos)
       << message;
@@ -246,7 +251,8 @@ void ExpectSameWorld(const World& a, const World& b) {
 TEST(WorldLoaderTest, WorldToJsonRoundTripsEveryShippedWorld) {
   for (const char* name : {"rectangle", "l_room", "furniture_room", "two_rooms", "wet_patch"}) {
     SCOPED_TRACE(name);
-    const World original = LoadWorld((kSourceDir / "worlds" / (std::string(name) + ".json")).string());
+    const World original =
+        LoadWorld((kSourceDir / "worlds" / (std::string(name) + ".json")).string());
     const std::string text = WorldToJson(original);
     const World again = ParseWorld(text, original.source_path);
     ExpectSameWorld(original, again);
