@@ -200,7 +200,7 @@ std::vector<LintWarning> LintWorld(const World& world, const TrueMap& map,
       if (static_cast<int>(i) == start_piece) continue;
       const double area = bg::area(eroded[i]);
       if (area < options.min_region_area_m2) continue;
-      BgPoint inside;
+      BgPoint inside{0.0, 0.0};
       bg::point_on_surface(eroded[i], inside);
       LintWarning w;
       w.kind = LintKind::kUnreachableRegion;

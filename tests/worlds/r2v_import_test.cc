@@ -349,7 +349,9 @@ void CheckImportsAll(bool keep_fixtures) {
     ASSERT_NO_THROW(map = ComputeTrueMap(again));
     EXPECT_GE(Clearance(map, again.start.translation()),
               again.robot.radius_m + options.start_margin_m);
-    if (report.rooms >= 2) EXPECT_GT(report.doors_cut, 0);
+    if (report.rooms >= 2) {
+      EXPECT_GT(report.doors_cut, 0);
+    }
     // No balcony label lies in the start's free region.
     std::ifstream in(path);
     std::stringstream text;
@@ -389,7 +391,7 @@ TEST(R2vImportTest, ShippedApartmentsLoadAndValidate) {
 }
 
 // Writes worlds/apartments/*.json from scales.csv. Run on purpose only:
-//   build-authoring/tests/worlds/authoring_test --gtest_also_run_disabled_tests \
+//   build-authoring/tests/worlds/authoring_test --gtest_also_run_disabled_tests
 //       --gtest_filter='*DISABLED_WriteShippedApartments*'
 // (the same as `irslam import-r2v PLAN --px-per-m S -o worlds/apartments/WORLD` per row).
 TEST(R2vImportTest, DISABLED_WriteShippedApartments) {

@@ -78,7 +78,9 @@ TEST(WorldGeneratorTest, DoorwaysAreAtLeastSeventyCentimetres) {
         auto lo = [&](Vec2 p, Vec2 q) { return vertical ? std::min(p.y, q.y) : std::min(p.x, q.x); };
         auto hi = [&](Vec2 p, Vec2 q) { return vertical ? std::max(p.y, q.y) : std::max(p.x, q.x); };
         const double gap = std::max(lo(b0, b1) - hi(a0, a1), lo(a0, a1) - hi(b0, b1));
-        if (gap > 0.0) EXPECT_GE(gap, 0.7) << "seed " << seed;
+        if (gap > 0.0) {
+          EXPECT_GE(gap, 0.7) << "seed " << seed;
+        }
       }
     }
   }
