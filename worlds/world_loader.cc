@@ -84,7 +84,15 @@ class TrackingSax : public nlohmann::json_sax<Json> {
     return dom_.start_object(n);
   }
   bool key(string_t& k) override {
-    stack_.back().key = k;
+    Level& level = stack_.back();
+    level.key = k;
+    // nlohmann keeps the last of repeated keys; a world file must not say two things.
+    if (std::find(level.seen.begin(), level.seen.end(), k) != level.seen.end()) {
+      duplicate_path_ = Path();
+      duplicate_key_ = k;
+      return false;
+    }
+    level.seen.push_back(k);
     return dom_.key(k);
   }
   bool end_object() override {
@@ -120,12 +128,15 @@ class TrackingSax : public nlohmann::json_sax<Json> {
   const std::string& error_token() const { return error_token_; }
   const std::string& error_path() const { return error_path_; }
   int error_id() const { return error_id_; }
+  const std::string& duplicate_path() const { return duplicate_path_; }
+  const std::string& duplicate_key() const { return duplicate_key_; }
 
  private:
   struct Level {
     bool object;
     int index;        // arrays: index of the current element
     std::string key;  // objects: the current key
+    std::vector<std::string> seen{};  // objects: keys so far
   };
 
   void BeginValue() {
@@ -149,6 +160,7 @@ class TrackingSax : public nlohmann::json_sax<Json> {
   std::vector<Level> stack_;
   std::size_t error_position_{0};
   std::string error_message_, error_token_, error_path_;
+  std::string duplicate_path_, duplicate_key_;
   int error_id_{0};
 };
 
@@ -530,6 +542,11 @@ Json ParseJson(const std::string& text, const std::string& source_name) {
   Json root;
   TrackingSax sax(root);
   const bool ok = Json::sax_parse(text, &sax, Json::input_format_t::json, /*strict=*/true);
+  if (!ok && !sax.duplicate_path().empty()) {
+    throw WorldError(source_name + ": " + sax.duplicate_path() +
+                     ": expected each key once per object, got \"" + sax.duplicate_key() +
+                     "\" twice");
+  }
   if (!ok) {
     const auto [line, column] =
         LineColumn(text, sax.error_position() == 0 ? 0 : sax.error_position() - 1);
