@@ -1,6 +1,6 @@
 irslam_test(NAME engine_test
   SOURCES controller_test.cc convex_pieces_test.cc determinism_test.cc ir_sensor_test.cc
-    kinematics_test.cc simulation_test.cc slip_test.cc
+    kinematics_test.cc simulation_test.cc slip_test.cc wheel_test.cc
   LIBS irslam::engine)
 # Ten simulated minutes of wall following in every shipped world.
 irslam_test(NAME engine_wall_follow_test

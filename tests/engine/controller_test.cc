@@ -56,7 +56,7 @@ TEST(ControllerTest, FactoryRejectsUnknownKindAndBadNumbers) {
 
 TEST(ScriptedControllerTest, DrivesASquareByItsOwnOdometry) {
   // 1 m forward, 90° left, four times, on a dry floor: back at the start within 2 cm / 1°.
-  Simulation sim(testing::BoxRoom(4.0, 4.0, 0.8), SimulationDef{.start = Pose2{1.0, 1.0, 0.0}});
+  Simulation sim(testing::BoxRoom(4.0, 4.0, 0.8), testing::StartingAt(Pose2{1.0, 1.0, 0.0}));
   ControllerDef def;
   def.kind = "script";
   for (int i = 0; i < 4; ++i) {
@@ -89,7 +89,7 @@ TEST(ScriptedControllerTest, WaitHoldsStillForItsDuration) {
 }
 
 TEST(ScriptedControllerTest, DrivesBackwardsAndTurnsClockwise) {
-  Simulation sim(testing::BoxRoom(4.0, 4.0, 0.8), SimulationDef{.start = Pose2{2.0, 2.0, 0.0}});
+  Simulation sim(testing::BoxRoom(4.0, 4.0, 0.8), testing::StartingAt(Pose2{2.0, 2.0, 0.0}));
   ControllerDef def;
   def.kind = "script";
   def.script = {{Kind::kDrive, -0.5, 0.0, 0.0}, {Kind::kTurn, 0.0, -kPi / 4.0, 0.0}};
@@ -102,7 +102,7 @@ TEST(ScriptedControllerTest, DrivesBackwardsAndTurnsClockwise) {
 }
 
 TEST(BounceControllerTest, BouncesOffWallsAndKeepsExploring) {
-  Simulation sim(testing::BoxRoom(4.0, 3.0, 0.8), SimulationDef{.seed = 3});
+  Simulation sim(testing::BoxRoom(4.0, 3.0, 0.8), testing::WithSeed(3));
   ControllerDef def;
   def.kind = "bounce";
   auto controller = MakeController(def, sim.world().robot, 3);
@@ -118,7 +118,7 @@ TEST(BounceControllerTest, BouncesOffWallsAndKeepsExploring) {
 
 TEST(BounceControllerTest, SeedChoosesTheTurns) {
   auto run = [](std::uint64_t seed) {
-    Simulation sim(testing::BoxRoom(4.0, 3.0, 0.8), SimulationDef{.seed = seed});
+    Simulation sim(testing::BoxRoom(4.0, 3.0, 0.8), testing::WithSeed(seed));
     ControllerDef def;
     def.kind = "bounce";
     auto controller = MakeController(def, sim.world().robot, seed);
@@ -136,7 +136,7 @@ TEST(WallFollowerTest, HoldsTheSetDistanceAlongAStraightWall) {
   // distance over 10 s is the set point within 2 cm.
   worlds::World w = testing::BoxRoom(12.0, 4.0, 0.8);
   const double set = 0.25;
-  Simulation sim(w, SimulationDef{.start = Pose2{0.8, w.robot.radius_m + set + 0.1, 0.0}});
+  Simulation sim(w, testing::StartingAt(Pose2{0.8, w.robot.radius_m + set + 0.1, 0.0}));
   ControllerDef def;
   def.follow_distance_m = set;
   WallFollower follower(def, sim.world().robot, 1);

@@ -47,7 +47,7 @@ worlds::World CanonicalWorld() {
 }
 
 std::string PrintedRun(std::uint64_t seed, double seconds, const std::string& kind = "wall-follow") {
-  Simulation sim(CanonicalWorld(), SimulationDef{.seed = seed});
+  Simulation sim(CanonicalWorld(), testing::WithSeed(seed));
   ControllerDef def;
   def.kind = kind;
   auto controller = MakeController(def, sim.world().robot, seed);

@@ -23,7 +23,7 @@ TEST(SimulationTest, EachFrameIsOneEncoderIntervalOfPhysicsSteps) {
 }
 
 TEST(SimulationTest, RejectsRatesThatDoNotDivide) {
-  EXPECT_THROW(Simulation(testing::BoxRoom(4.0, 3.0), SimulationDef{.physics_rate_hz = 150.0}),
+  EXPECT_THROW(Simulation(testing::BoxRoom(4.0, 3.0), [] { SimulationDef d; d.physics_rate_hz = 150.0; return d; }()),
                std::invalid_argument);
   worlds::World w = testing::BoxRoom(4.0, 3.0);
   w.robot.sensor_rate_hz = 30.0;
@@ -35,7 +35,7 @@ TEST(SimulationTest, StartPoseComesFromTheDefinitionOrTheWorld) {
   Simulation from_world(w, SimulationDef{});
   EXPECT_NEAR(from_world.truth().pose.x, 2.0, 1e-6);
   EXPECT_NEAR(from_world.truth().pose.y, 1.5, 1e-6);
-  Simulation placed(w, SimulationDef{.start = Pose2{1.0, 0.7, 0.5}});
+  Simulation placed(w, testing::StartingAt(Pose2{1.0, 0.7, 0.5}));
   EXPECT_NEAR(placed.truth().pose.x, 1.0, 1e-6);
   EXPECT_NEAR(placed.truth().pose.y, 0.7, 1e-6);
   EXPECT_NEAR(placed.truth().pose.theta_rad, 0.5, 1e-6);
@@ -57,7 +57,7 @@ TEST(SimulationTest, ResetPlacesTheRobotAtRest) {
 TEST(SimulationTest, RearContactIsNotABump) {
   // Backing into the x = 0 wall: touching, but the bumper covers the front half only.
   worlds::World w = testing::BoxRoom(4.0, 3.0);
-  Simulation sim(w, SimulationDef{.start = Pose2{w.robot.radius_m + 0.05, 1.5, 0.0}});
+  Simulation sim(w, testing::StartingAt(Pose2{w.robot.radius_m + 0.05, 1.5, 0.0}));
   bool touched = false, bumped = false;
   for (int i = 0; i < 200; ++i) {
     const SensorFrame f = sim.Step({-0.15, -0.15});
@@ -71,7 +71,7 @@ TEST(SimulationTest, RearContactIsNotABump) {
 
 TEST(SimulationTest, BumpsCountRisingEdgesOfTheBumper) {
   worlds::World w = testing::BoxRoom(4.0, 3.0);
-  Simulation sim(w, SimulationDef{.start = Pose2{4.0 - w.robot.radius_m - 0.1, 1.5, 0.0}});
+  Simulation sim(w, testing::StartingAt(Pose2{4.0 - w.robot.radius_m - 0.1, 1.5, 0.0}));
   for (int push = 0; push < 3; ++push) {
     for (int i = 0; i < 100; ++i) sim.Step({0.2, 0.2});    // into the wall
     for (int i = 0; i < 100; ++i) sim.Step({-0.2, -0.2});  // back off

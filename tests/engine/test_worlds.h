@@ -1,7 +1,10 @@
 // Small worlds built in code for the engine tests (no JSON involved).
 #pragma once
 
+#include <cstdint>
+
 #include "core/angle.h"
+#include "engine/simulation.h"
 #include "worlds/world.h"
 
 namespace irslam::engine::testing {
@@ -21,6 +24,18 @@ inline worlds::World BoxRoom(double width_m, double height_m, double mu = 1.0) {
   w.start = {0.5 * width_m, 0.5 * height_m, 0.0};
   w.robot.sensors = worlds::DefaultSensors(w.robot.radius_m);
   return w;
+}
+
+inline SimulationDef WithSeed(std::uint64_t seed) {
+  SimulationDef def;
+  def.seed = seed;
+  return def;
+}
+
+inline SimulationDef StartingAt(const Pose2& start) {
+  SimulationDef def;
+  def.start = start;
+  return def;
 }
 
 }  // namespace irslam::engine::testing

@@ -13,6 +13,7 @@
 #include "engine/controller.h"
 #include "engine/simulation.h"
 #include "worlds/world_loader.h"
+#include "test_worlds.h"
 
 namespace irslam::engine {
 namespace {
@@ -59,7 +60,7 @@ struct RunReport {
 };
 
 RunReport RunWallFollow(const worlds::World& world, std::uint64_t seed) {
-  Simulation sim(world, SimulationDef{.seed = seed});
+  Simulation sim(world, testing::WithSeed(seed));
   const worlds::TrueMap& map = sim.true_map();
   const double radius = sim.world().robot.radius_m;
   std::vector<std::vector<Vec2>> rings;
