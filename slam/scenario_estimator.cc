@@ -99,8 +99,12 @@ double TrackResidualChi2(const EkfSlam& f, const WallTrack& t, const Eigen::Vect
 }
 
 // True when `wall` (extent [lo, hi] along it) lies on a line the map already has.
-bool DuplicatesMappedLine(const EkfSlam& f, const Eigen::Vector2d& wall, double lo, double hi,
+bool DuplicatesMappedLine(const EkfSlam& f, const WallCandidate& candidate,
                           const ScenarioOptions& o) {
+  const Eigen::Vector2d& wall = candidate.wall;
+  const double lo = candidate.extent_min_m, hi = candidate.extent_max_m;
+  const double max_angle_rad = std::max(
+      o.duplicate_angle_rad, o.duplicate_angle_sigmas * candidate.direction_sigma_rad);
   const Vec2 u = UnitVector(wall(1)), n = Perp(u);
   const Vec2 mid = wall(0) * n + 0.5 * (lo + hi) * u;
   for (const StateBlock& b : f.blocks()) {
@@ -115,7 +119,7 @@ bool DuplicatesMappedLine(const EkfSlam& f, const Eigen::Vector2d& wall, double 
       lines.push_back(CornerSegmentWall(c, type, CornerSegment::kB));
     }
     for (const Eigen::Vector2d& l : lines) {
-      if (std::abs(WrapAngle(l(1) - wall(1))) > o.duplicate_angle_rad) continue;
+      if (std::abs(WrapAngle(l(1) - wall(1))) > max_angle_rad) continue;
       if (std::abs(WallSignedDistance(l, mid)) <= o.duplicate_offset_m) return true;
     }
   }
@@ -175,8 +179,12 @@ void ScenarioEstimator::ProcessScan(const std::vector<RangeReading>& scan,
                                     std::int64_t scan_index) {
   const ScenarioOptions& o = options_;
   ++scenario_counters_.scans;
-  if (branches_.size() == 1) {  // the committed state: replays start here
-    root_.assign(1, branches_.front());
+  // The branches this scan's children descend from. With one branch it is the committed
+  // state: it becomes the root that replays start from (moved, not copied).
+  const bool from_root = branches_.size() == 1;
+  if (from_root) {
+    root_ = std::move(branches_);
+    branches_.clear();
     root_odometer_m_ = odometer_m_;
     log_.clear();
     beams_since_root_ = 0;
@@ -204,19 +212,37 @@ void ScenarioEstimator::ProcessScan(const std::vector<RangeReading>& scan,
   const double log_missed = std::log(1.0 - o.detection_probability);
 
   // Score every child of every branch.
-  std::vector<std::vector<std::vector<BeamCandidate>>> candidates(branches_.size());
+  std::vector<ScenarioBranch>& parents = from_root ? root_ : branches_;
+  std::vector<std::vector<std::vector<BeamCandidate>>> candidates(parents.size());
   std::vector<Child> children;
   std::optional<Child> fallback;  // the best child ignoring health, if all fail it
-  for (int bi = 0; bi < static_cast<int>(branches_.size()); ++bi) {
-    const ScenarioBranch& branch = branches_[bi];
+  for (int bi = 0; bi < static_cast<int>(parents.size()); ++bi) {
+    const ScenarioBranch& branch = parents[bi];
     auto& cands = candidates[bi];
     double base = branch.log_likelihood;
-    std::vector<bool> expects(sensors, false);
+    std::vector<std::vector<PredictedHit>> hits(sensors);
     for (int i = 0; i < sensors; ++i) {
       if (scan[i].status == RangeReading::Status::kInvalid) continue;
-      expects[i] = ExpectsDetection(branch, i, o);
-      if (!scan[i].valid() && expects[i]) base += log_missed;
+      hits[i] = PredictHits(branch, i, o);
+      if (scan[i].status != RangeReading::Status::kNoReturn) continue;
+      for (const PredictedHit& h : hits[i]) {
+        if (h.well_inside) {
+          base += log_missed;
+          break;
+        }
+      }
     }
+    // Does candidate c of beam i pass through a feature it should have hit?
+    const auto missed = [&](int i, const BeamCandidate& c) {
+      for (const PredictedHit& h : hits[i]) {
+        if (c.kind == BeamCandidate::Kind::kKnown && h.feature_id == c.obs.feature_id &&
+            h.segment == c.obs.segment) {
+          continue;
+        }
+        if (h.predicted_m + o.missed_sigmas * h.sigma_m < scan[i].range_m) return true;
+      }
+      return false;
+    };
     for (int i : beams) cands.push_back(EnumerateCandidates(branch, i, scan[i].range_m, o));
 
     std::vector<int> choice(beams.size(), 0);
@@ -229,7 +255,7 @@ void ScenarioEstimator::ProcessScan(const std::vector<RangeReading>& scan,
       bool conflict = false;
       for (std::size_t k = 0; k < beams.size(); ++k) {
         const BeamCandidate& c = cands[k][choice[k]];
-        const bool exp = expects[beams[k]];
+        if (missed(beams[k], c)) score += log_missed;
         switch (c.kind) {
           case BeamCandidate::Kind::kKnown:
             known.push_back(c.obs);
@@ -242,10 +268,10 @@ void ScenarioEstimator::ProcessScan(const std::vector<RangeReading>& scan,
               conflict = true;
             }
             corner_walls.push_back(c.wall_id);
-            score += log_new_corner + (exp ? log_missed : 0.0);
+            score += log_new_corner;
             break;
           case BeamCandidate::Kind::kUnexplained:
-            score += log_unexplained + (exp ? log_missed : 0.0);
+            score += log_unexplained;
             break;
         }
       }
@@ -308,9 +334,41 @@ void ScenarioEstimator::ProcessScan(const std::vector<RangeReading>& scan,
   children.resize(keep);
 
   // Materialise the survivors, merging those whose maps agree with a better one.
+  std::vector<int> uses(parents.size(), 0);
+  for (const Child& child : children) ++uses[child.parent];
   std::vector<ScenarioBranch> next;
+  std::vector<const Child*> made;  // the children behind `next`
   for (const Child& child : children) {
-    ScenarioBranch nb = branches_[child.parent];
+    // A child that only leaves some beams unexplained which a better sibling used has the
+    // sibling's features, and the update it lacks moves the state by at most those beams'
+    // νᵀS⁻¹ν (under the prior): when that is within the pose merge gate it merges unseen.
+    bool merges_unseen = false;
+    for (const Child* m : made) {
+      if (m->parent != child.parent) continue;
+      double lacking_nis = 0.0;
+      bool subset = true;
+      for (std::size_t k = 0; k < beams.size() && subset; ++k) {
+        if (m->choice[k] == child.choice[k]) continue;
+        const BeamCandidate& mine = candidates[child.parent][k][child.choice[k]];
+        const BeamCandidate& theirs = candidates[child.parent][k][m->choice[k]];
+        subset = mine.kind == BeamCandidate::Kind::kUnexplained &&
+                 theirs.kind == BeamCandidate::Kind::kKnown;
+        lacking_nis += theirs.nis;
+      }
+      if (subset && lacking_nis <= o.merge_pose_chi2) {
+        merges_unseen = true;
+        break;
+      }
+    }
+    if (merges_unseen) {
+      ++scenario_counters_.merged;
+      --uses[child.parent];
+      continue;
+    }
+    // The last child of a non-root parent takes it over; the others copy.
+    ScenarioBranch nb = (--uses[child.parent] == 0 && !from_root)
+                            ? std::move(parents[child.parent])
+                            : parents[child.parent];
     const auto& cands = candidates[child.parent];
     nb.log_likelihood = child.score;
     nb.nis_window = child.nis_window;
@@ -357,6 +415,7 @@ void ScenarioEstimator::ProcessScan(const std::vector<RangeReading>& scan,
       continue;
     }
     next.push_back(std::move(nb));
+    made.push_back(&child);
   }
   const double top = next.front().log_likelihood;
   for (ScenarioBranch& b : next) b.log_likelihood -= top;
@@ -424,6 +483,13 @@ void ScenarioEstimator::MaintainTracks(ScenarioBranch& branch) {
       it = branch.tracks.erase(it);
       continue;
     }
+    // The full fit (O(n²) for its covariance) only once the cheap line has enough spread.
+    const std::optional<TrackLine> line = FitTrackLine(f, *it);
+    if (static_cast<int>(p.samples.size()) < def_.wall_init.min_samples || !line ||
+        line->spread_m < def_.wall_init.min_spread_m) {
+      ++it;
+      continue;
+    }
     const std::optional<WallCandidate> candidate = FitPendingWall(f, p);
     if (!candidate || !WallCandidateReady(*candidate, p, def_.wall_init)) {
       ++it;
@@ -438,8 +504,7 @@ void ScenarioEstimator::MaintainTracks(ScenarioBranch& branch) {
       ++it;
       continue;
     }
-    if (DuplicatesMappedLine(f, candidate->wall, candidate->extent_min_m,
-                             candidate->extent_max_m, o)) {
+    if (DuplicatesMappedLine(f, *candidate, o)) {
       branch.track_outcomes.emplace_back(it->id, -1);
       it = branch.tracks.erase(it);
       continue;

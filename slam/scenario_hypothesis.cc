@@ -73,15 +73,18 @@ std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int
     if (b.kind != StateKind::kWall) continue;
     const Eigen::Vector2d wall = f.mean().segment<2>(b.offset);
     const double offset_m = WallSignedDistance(wall, p);
-    if (std::abs(offset_m) < o.corner_min_offset_m) continue;
+    const double min_offset_m =
+        std::max(o.corner_min_offset_m, o.corner_min_offset_sigmas * model.noise_rel * range_m);
+    if (std::abs(offset_m) < min_offset_m) continue;
     const double s_c = Dot(UnitVector(wall(1)), p);
-    bool at_max_end = false;  // the corner ends W where W's direction leads (W comes in)
-    if (s_c >= b.extent_max_m - o.corner_inside_m && s_c <= b.extent_max_m + o.corner_ahead_m) {
-      at_max_end = true;
-    } else if (s_c <= b.extent_min_m + o.corner_inside_m &&
-               s_c >= b.extent_min_m - o.corner_ahead_m) {
-      at_max_end = false;
-    } else {
+    // The corner ends W where W's direction leads (W comes in) when the robot heads along W.
+    const bool at_max_end = std::cos(pose(2) - wall(1)) > 0.0;
+    if (at_max_end) {
+      if (s_c < b.extent_max_m - o.corner_inside_m || s_c > b.extent_max_m + o.corner_ahead_m) {
+        continue;
+      }
+    } else if (s_c > b.extent_min_m + o.corner_inside_m ||
+               s_c < b.extent_min_m - o.corner_ahead_m) {
       continue;
     }
     BeamCandidate c;
@@ -106,21 +109,26 @@ std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int
   return out;
 }
 
-bool ExpectsDetection(const ScenarioBranch& branch, int sensor, const ScenarioOptions& o) {
+std::vector<PredictedHit> PredictHits(const ScenarioBranch& branch, int sensor,
+                                      const ScenarioOptions& o) {
   const EkfSlam& f = branch.filter;
   const SensorModel& model = f.robot().sensors[sensor];
+  std::vector<PredictedHit> out;
   for (const StateBlock& b : f.blocks()) {
     if (!IsMapFeature(b)) continue;
     for (CornerSegment segment : SegmentsOf(b)) {
       const BeamObservation obs = f.PredictBeam(b.id, segment, sensor, 0.0);
-      if (!obs.valid || !WellInsideExtent(b, segment, obs.along_m, o)) continue;
-      if (obs.predicted_m >= model.min_range_m &&
-          obs.predicted_m <= model.max_range_m - o.missed_range_margin_m) {
-        return true;
+      if (!obs.valid || !WithinExtent(b, segment, obs.along_m, o)) continue;
+      if (obs.predicted_m < model.min_range_m ||
+          obs.predicted_m > model.max_range_m - o.missed_range_margin_m) {
+        continue;
       }
+      const double S = f.InnovationCovariance(std::span(&obs, 1))(0, 0);
+      out.push_back({b.id, segment, obs.predicted_m, std::sqrt(S),
+                     WellInsideExtent(b, segment, obs.along_m, o)});
     }
   }
-  return false;
+  return out;
 }
 
 int InitCorner(ScenarioBranch& branch, const BeamCandidate& c, int sensor, double range_m) {

@@ -76,9 +76,21 @@ struct BeamCandidate {
 std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int sensor,
                                                double range_m, const ScenarioOptions& options);
 
-// True when some mapped feature predicts a valid hit of beam `sensor` well inside its
-// observed extent and under the sensor's max range: not seeing it is a missed detection.
-bool ExpectsDetection(const ScenarioBranch& branch, int sensor, const ScenarioOptions& options);
+// A mapped feature's predicted hit of one beam: valid geometry, within the feature's
+// extent plus margin, and inside the sensor's range.
+struct PredictedHit {
+  int feature_id{-1};
+  CornerSegment segment{CornerSegment::kA};
+  double predicted_m{0.0};
+  double sigma_m{0.0};     // √S of the prediction
+  bool well_inside{false};  // inside the extent by missed_inner_margin_m
+};
+
+// Every feature that predicts a hit of beam `sensor` (for missed detections: a reading
+// beyond a predicted hit by more than missed_sigmas σ, or no return although a hit well
+// inside an extent was predicted, means a mapped feature should have been seen and was not).
+std::vector<PredictedHit> PredictHits(const ScenarioBranch& branch, int sensor,
+                                      const ScenarioOptions& options);
 
 // Initialises the corner of candidate `c` (kNewCorner) in the branch's filter from its wall
 // and the beam: full joint covariance (SPEC §5.3), the wall leaves the state. Returns the

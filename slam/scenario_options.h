@@ -5,8 +5,8 @@
 //   new corner (the beam initialises it): ln(p_new_corner / z_span)
 //   unexplained (clutter or a new wall's point, kept in a delayed-init track):
 //                                          ln(p_unexplained / z_span)
-//   missed detection (a mapped feature predicts a hit well inside its extent, the beam
-//   went elsewhere or had no return):     ln(1 − P_D)
+//   missed detection (a mapped feature predicts a hit nearer than the reading by 3σ, or
+//   well inside its extent while the beam had no return): ln(1 − P_D)
 //   z_span = max range − min range: a reading the map does not explain is uniform over it.
 #pragma once
 
@@ -28,7 +28,8 @@ struct ScenarioOptions {
   double detection_probability{0.95};  // P_D of a mapped feature in the beam's valid range
   double p_unexplained{0.05};  // prior weight of "clutter / new wall" per beam
   double p_new_corner{0.05};   // prior weight of "a new corner of this known wall" per beam
-  double missed_inner_margin_m{0.10};  // missed detection only this far inside the extent
+  double missed_sigmas{3.0};  // reading this many σ beyond a predicted hit: it was missed
+  double missed_inner_margin_m{0.10};  // no return: missed only this far inside the extent
   double missed_range_margin_m{0.05};  // ... and for predictions under max range − this
 
   // Branch health: Σ NIS over the last `health_window` beams ≤ health_chi2 or the branch dies.
@@ -50,15 +51,18 @@ struct ScenarioOptions {
 
   // New corner from a known wall W (thesis §2.4: concave — the front beam meets the next wall
   // early; convex — the side beam loses W and finds the wall turning away).
-  double corner_min_offset_m{0.04};  // |n·p − r_w| of the hit point p: clearly off W
+  double corner_min_offset_m{0.04};  // |n·p − r_w| of the hit point p: clearly off W, and
+  double corner_min_offset_sigmas{2.0};  // at least this many range σ (σ = noise_rel · z)
   double corner_inside_m{0.10};      // corner point may lie this far inside W's extent end
-  double corner_ahead_m{0.80};       // ... and up to this far beyond it
+  double corner_ahead_m{0.80};       // ... and up to this far beyond it, at the end of W the
+                                     // robot heads to (a corner behind it was passed, not found)
 
   // Delayed-init tracks of unexplained beams.
   double track_line_gate_m{0.04};    // a hit joins a fitted track within this of its line
   double track_point_gate_m{0.20};   // ... or an unfitted track within this of its last hit
   double track_residual_p{0.99};     // TLS residual χ² test before a track becomes a wall
   double duplicate_angle_rad{DegToRad(10.0)};  // a track's wall matching a mapped line
+  double duplicate_angle_sigmas{3.0};          // (or within this many of its direction σ)
   double duplicate_offset_m{0.08};             // this closely is not a new wall
 };
 
