@@ -87,14 +87,27 @@ Scene MakeDemoScene(double frame) {
   scene.robot_radius_m = 0.17;
   scene.start_pose = Pose2{loop.front().x, loop.front().y, 0.0};
 
-  // Two sensor fans (5 rays over 4°): right (ψ = −90°) hits the wall, front-right
-  // (ψ = −45°) has no return.
+  // Two sensor fans (5 rays over 4°, SPEC §4), ray cast against the true walls: right
+  // (ψ = −90°) and front-right (ψ = −45°), no return beyond 0.8 m.
   for (const double psi : {-kPi / 2, -kPi / 4}) {
     const Vec2 mount = robot * Vec2{0.17 * std::cos(psi), 0.17 * std::sin(psi)};
     for (int r = 0; r < 5; ++r) {
-      const double beta = robot.theta_rad + psi + DegToRad(-2.0 + r);
-      const double range = psi < -1.0 ? 0.35 / std::cos(beta - (robot.theta_rad - kPi / 2)) - 0.17 : 0.8;
-      scene.rays.push_back({mount, mount + UnitVector(beta) * range, psi < -1.0});
+      const Vec2 u = UnitVector(robot.theta_rad + psi + DegToRad(-2.0 + r));
+      double range = 0.8;
+      bool hit = false;
+      for (const TrueWallMark& w : scene.true_walls) {
+        // mount + t·u = a + s·(b − a): solve with 2-D cross products.
+        const Vec2 e = w.b - w.a;
+        const double den = Cross(u, e);
+        if (std::abs(den) < 1e-12) continue;
+        const double t = Cross(w.a - mount, e) / den;
+        const double sa = Cross(w.a - mount, u) / den;
+        if (t > 0.0 && t < range && sa >= 0.0 && sa <= 1.0) {
+          range = t;
+          hit = true;
+        }
+      }
+      scene.rays.push_back({mount, mount + u * range, hit});
     }
   }
 

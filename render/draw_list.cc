@@ -35,6 +35,20 @@ constexpr double kMinMitreCos = 0.5;
 void DrawList::Clear() {
   vertices_.clear();
   batches_.clear();
+  clipped_ = false;
+  clip_ = {};
+}
+
+void DrawList::SetClip(const ClipRect* clip) {
+  clipped_ = clip != nullptr;
+  clip_ = clip ? *clip : ClipRect{};
+}
+
+bool DrawList::SameAs(const DrawList& other) const {
+  static_assert(sizeof(Vertex) == 12, "Vertex must have no padding to compare bytes");
+  return batches_ == other.batches_ && vertices_.size() == other.vertices_.size() &&
+         (vertices_.empty() ||
+          std::memcmp(vertices_.data(), other.vertices_.data(), vertices_.size() * sizeof(Vertex)) == 0);
 }
 
 void DrawList::Push(Vec2 p, Rgba color) {
@@ -42,9 +56,12 @@ void DrawList::Push(Vec2 p, Rgba color) {
 }
 
 void DrawList::ExtendTriangleBatch(int added_vertices) {
-  if (batches_.empty() || batches_.back().kind != DrawBatch::Kind::kTriangles) {
+  if (batches_.empty() || batches_.back().kind != DrawBatch::Kind::kTriangles ||
+      batches_.back().clipped != clipped_ || !(batches_.back().clip == clip_)) {
     DrawBatch b;
     b.kind = DrawBatch::Kind::kTriangles;
+    b.clipped = clipped_;
+    b.clip = clip_;
     b.first = static_cast<int>(vertices_.size()) - added_vertices;
     b.count = 0;
     batches_.push_back(b);
@@ -189,6 +206,8 @@ void DrawList::EllipseOutline(Vec2 c, double a, double b, double angle_rad, doub
 void DrawList::FillPolygon(const std::vector<const std::vector<Vec2>*>& rings, Rgba color) {
   DrawBatch batch;
   batch.kind = DrawBatch::Kind::kStencilFill;
+  batch.clipped = clipped_;
+  batch.clip = clip_;
   batch.first = static_cast<int>(vertices_.size());
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
   for (const std::vector<Vec2>* ring : rings) {

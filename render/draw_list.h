@@ -23,6 +23,12 @@ struct Vertex {
   Rgba color;
 };
 
+// An axis-aligned clip rectangle in whole pixels (x0, y0 inclusive; x1, y1 exclusive).
+struct ClipRect {
+  int x0{0}, y0{0}, x1{0}, y1{0};
+  constexpr bool operator==(const ClipRect&) const = default;
+};
+
 struct DrawBatch {
   enum class Kind { kTriangles, kStencilFill };
   Kind kind{Kind::kTriangles};
@@ -30,11 +36,18 @@ struct DrawBatch {
   int count{0};        // vertex count (multiple of 3)
   int cover_first{0};  // kStencilFill: the covering quad's two triangles
   int cover_count{0};
+  bool clipped{false};  // drawn only inside `clip`
+  ClipRect clip;
+  constexpr bool operator==(const DrawBatch&) const = default;
 };
 
 class DrawList {
  public:
   void Clear();
+  // Primitives added from now on are drawn only inside `clip` (none: the whole picture).
+  void SetClip(const ClipRect* clip);
+  // Same content (vertices and batches) as `other`.
+  bool SameAs(const DrawList& other) const;
 
   void Triangle(Vec2 a, Vec2 b, Vec2 c, Rgba color);
   void Quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d, Rgba color);  // a-b-c-d in order around
@@ -75,6 +88,8 @@ class DrawList {
 
   std::vector<Vertex> vertices_;
   std::vector<DrawBatch> batches_;
+  bool clipped_{false};
+  ClipRect clip_;
 };
 
 }  // namespace irslam::render

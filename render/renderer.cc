@@ -4,6 +4,7 @@
 #include <GL/glcorearb.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "render/draw_list.h"
@@ -25,6 +26,7 @@ using PfnDrawArrays = void(APIENTRYP)(GLenum mode, GLint first, GLsizei count);
   X(PFNGLGETERRORPROC, GetError)                                            \
   X(PFNGLGETINTEGERVPROC, GetIntegerv)                                      \
   X(PFNGLVIEWPORTPROC, Viewport)                                            \
+  X(PFNGLSCISSORPROC, Scissor)                                              \
   X(PFNGLCLEARCOLORPROC, ClearColor)                                        \
   X(PFNGLCLEARSTENCILPROC, ClearStencil)                                    \
   X(PFNGLCLEARPROC, Clear)                                                  \
@@ -118,11 +120,14 @@ struct Renderer::Impl {
   Gl gl;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth_stencil = 0;
   GLuint resolve_fbo = 0, resolve_color = 0;
+  GLuint background_fbo = 0, background_color = 0;  // the last background, multisampled
   GLuint program = 0, vao = 0, vbo = 0;
   GLint size_uniform = -1;
   bool stencil_clean = false;  // all stencil samples are zero
   std::string renderer_name;
-  DrawList draw_list;
+  DrawList background, foreground;
+  DrawList cached_background;     // what background_fbo holds
+  bool background_valid = false;
 
   void MakeCurrent() {
     if (!OSMesaMakeCurrent(context, dummy_buffer.data(), GL_UNSIGNED_BYTE, 1, 1)) {
@@ -192,6 +197,18 @@ struct Renderer::Impl {
     if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       throw RenderError("render: multisampled framebuffer incomplete");
     }
+    if (options.reuse_background) {
+      gl.GenRenderbuffers(1, &background_color);
+      gl.BindRenderbuffer(GL_RENDERBUFFER, background_color);
+      gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, options.msaa_samples, GL_RGBA8, w, h);
+      gl.GenFramebuffers(1, &background_fbo);
+      gl.BindFramebuffer(GL_FRAMEBUFFER, background_fbo);
+      gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                 background_color);
+      if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        throw RenderError("render: background framebuffer incomplete");
+      }
+    }
     gl.GenRenderbuffers(1, &resolve_color);
     gl.BindRenderbuffer(GL_RENDERBUFFER, resolve_color);
     gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
@@ -241,6 +258,8 @@ struct Renderer::Impl {
       gl.DeleteProgram(program);
       gl.DeleteFramebuffers(1, &msaa_fbo);
       gl.DeleteFramebuffers(1, &resolve_fbo);
+      gl.DeleteFramebuffers(1, &background_fbo);
+      gl.DeleteRenderbuffers(1, &background_color);
       gl.DeleteRenderbuffers(1, &msaa_color);
       gl.DeleteRenderbuffers(1, &msaa_depth_stencil);
       gl.DeleteRenderbuffers(1, &resolve_color);
@@ -249,42 +268,20 @@ struct Renderer::Impl {
     context = nullptr;
   }
 
-  void Draw(const Scene& scene, Image* image) {
-    const int w = options.width_px, h = options.height_px;
-    const Layout layout = ComputeLayout(scene, w, h);
-    PaintScene(scene, layout, &draw_list);
-
-    MakeCurrent();
-    gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
-    gl.Viewport(0, 0, w, h);
-    const Rgba bg = palette::kBackground;
-    gl.ClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
-    // Every stencil fill leaves the bits it touched at zero (its cover clears them), so the
-    // stencil buffer only needs clearing after a frame that did not finish.
-    GLbitfield clear_bits = GL_COLOR_BUFFER_BIT;
-    if (!stencil_clean) {
-      gl.ClearStencil(0);
-      gl.StencilMask(0xFF);
-      clear_bits |= GL_STENCIL_BUFFER_BIT;
-    }
-    stencil_clean = false;
-    gl.Clear(clear_bits);
-
-    gl.UseProgram(program);
-    gl.Uniform2f(size_uniform, static_cast<float>(w), static_cast<float>(h));
-    gl.BindVertexArray(vao);
-    gl.BindBuffer(GL_ARRAY_BUFFER, vbo);
-    const std::vector<Vertex>& v = draw_list.vertices();
-    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(Vertex)),
-                  v.empty() ? nullptr : v.data(), GL_STREAM_DRAW);
-
-    gl.Enable(GL_BLEND);
-    // Straight alpha for colour; alpha accumulates so the target stays opaque.
-    gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    gl.Disable(GL_DEPTH_TEST);
-    gl.Disable(GL_CULL_FACE);
-    if (options.msaa_samples > 1) gl.Enable(GL_MULTISAMPLE);
-    for (const DrawBatch& b : draw_list.batches()) {
+  // Draws a list into the bound framebuffer; leaves the scissor and stencil tests off.
+  void Submit(const DrawList& list) {
+    const std::vector<Vertex>& v = list.vertices();
+    if (v.empty()) return;
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(Vertex)), v.data(),
+                  GL_STREAM_DRAW);
+    bool scissor = false;
+    for (const DrawBatch& b : list.batches()) {
+      if (b.clipped != scissor) {
+        (b.clipped ? gl.Enable : gl.Disable)(GL_SCISSOR_TEST);
+        scissor = b.clipped;
+      }
+      // Pixel rows map to GL window rows one to one (row 0 at the bottom, see the shader).
+      if (b.clipped) gl.Scissor(b.clip.x0, b.clip.y0, b.clip.x1 - b.clip.x0, b.clip.y1 - b.clip.y0);
       if (b.kind == DrawBatch::Kind::kTriangles) {
         gl.DrawArrays(GL_TRIANGLES, b.first, b.count);
         continue;
@@ -303,10 +300,67 @@ struct Renderer::Impl {
       gl.DrawArrays(GL_TRIANGLES, b.cover_first, b.cover_count);
       gl.Disable(GL_STENCIL_TEST);
     }
+    if (scissor) gl.Disable(GL_SCISSOR_TEST);
+  }
 
-    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo);
-    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
+  void Blit(GLuint from, GLuint to) {
+    const int w = options.width_px, h = options.height_px;
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, from);
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
     gl.BlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
+
+  void Draw(const Scene& scene, Image* image) {
+    const int w = options.width_px, h = options.height_px;
+    const Layout layout = ComputeLayout(scene, w, h);
+    PaintScene(scene, layout, &background, &foreground);
+
+    MakeCurrent();
+    gl.Viewport(0, 0, w, h);
+    gl.UseProgram(program);
+    gl.Uniform2f(size_uniform, static_cast<float>(w), static_cast<float>(h));
+    gl.BindVertexArray(vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, vbo);
+    gl.Enable(GL_BLEND);
+    // Straight alpha for colour; alpha accumulates so the target stays opaque.
+    gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    gl.Disable(GL_DEPTH_TEST);
+    gl.Disable(GL_CULL_FACE);
+    gl.Disable(GL_SCISSOR_TEST);
+    if (options.msaa_samples > 1) gl.Enable(GL_MULTISAMPLE);
+
+    gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+    // Every stencil fill leaves the bits it touched at zero (its cover clears them), so the
+    // stencil buffer only needs clearing after a frame that did not finish.
+    if (!stencil_clean) {
+      gl.ClearStencil(0);
+      gl.StencilMask(0xFF);
+      gl.Clear(GL_STENCIL_BUFFER_BIT);
+    }
+    stencil_clean = false;
+
+    // The background of consecutive frames is usually the same (the world does not move):
+    // its multisampled pixels are kept and copied sample for sample, which gives exactly the
+    // pixels drawing it again would.
+    if (options.reuse_background && background_valid && background.SameAs(cached_background)) {
+      Blit(background_fbo, msaa_fbo);
+      gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+    } else {
+      background_valid = false;
+      const Rgba bg = palette::kBackground;
+      gl.ClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
+      gl.Clear(GL_COLOR_BUFFER_BIT);
+      Submit(background);
+      if (options.reuse_background) {
+        Blit(msaa_fbo, background_fbo);
+        gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+        std::swap(cached_background, background);
+        background_valid = true;
+      }
+    }
+    Submit(foreground);
+
+    Blit(msaa_fbo, resolve_fbo);  // resolves the samples
     gl.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo);
     gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
     gl.PixelStorei(GL_PACK_ALIGNMENT, 1);

@@ -19,6 +19,9 @@ struct RendererOptions {
   int width_px{1280};
   int height_px{720};
   int msaa_samples{4};  // 1 disables multisampling; llvmpipe supports up to 4
+  // Keep the last frame's background (world, grid, legend) and copy it when the next frame's
+  // is the same instead of drawing it again. The pixels are identical either way.
+  bool reuse_background{true};
 };
 
 class Renderer {

@@ -30,24 +30,35 @@ struct LegendEntry {
 
 class Painter {
  public:
-  Painter(const Scene& scene, const Layout& layout, DrawList* out)
-      : scene_(scene), layout_(layout), cam_(layout.camera), u_(layout.unit), out_(*out) {}
+  Painter(const Scene& scene, const Layout& layout)
+      : scene_(scene), layout_(layout), cam_(layout.camera), u_(layout.unit) {}
 
-  void Paint() {
+  void Paint(DrawList* background, DrawList* foreground) {
+    const PixelRect& m = layout_.map;
+    const ClipRect map_clip{static_cast<int>(std::floor(m.x0)), static_cast<int>(std::floor(m.y0)),
+                            static_cast<int>(std::ceil(m.x1)), static_cast<int>(std::ceil(m.y1))};
+    out_ = background;
+    out_->SetClip(&map_clip);
     Patches();
     Grid();
     Solids();
-    WallBands();
     TrueWalls();
     TrueCorners();
+    StartPose();
+    out_->SetClip(nullptr);
+    Panel(/*dynamic=*/false);
+
+    out_ = foreground;
+    out_->SetClip(&map_clip);
+    WallBands();
     Paths();
     EstimatedWalls();
     EstimatedCorners();
     Robot();
     Rays();
     EstimatedPose();
-    StartPose();
-    Panel();
+    out_->SetClip(nullptr);
+    Panel(/*dynamic=*/true);
   }
 
  private:
@@ -76,8 +87,8 @@ class Painter {
       const Rgba tint =
           (Slippery(patch.friction, mu0) ? palette::kSlippery : palette::kGrippy).WithAlpha(alpha);
       const std::vector<Vec2> px = P(patch.polygon);
-      if (patch.friction != mu0) out_.FillPolygon({&px}, tint);
-      out_.Polyline(px, 1.0 * u_, tint.WithAlpha(255), /*closed=*/true);
+      if (patch.friction != mu0) out_->FillPolygon({&px}, tint);
+      out_->Polyline(px, 1.0 * u_, tint.WithAlpha(255), /*closed=*/true);
 
       // Label at the bounding-box centre when it fits.
       double x0 = px[0].x, x1 = px[0].x, y0 = px[0].y, y1 = px[0].y;
@@ -96,7 +107,7 @@ class Painter {
       if (widest + 4 * u_ > x1 - x0 || block_h + 4 * u_ > y1 - y0) continue;
       double y = 0.5 * (y0 + y1) - 0.5 * block_h + 2.0 * s;
       for (const std::string& l : label) {
-        out_.Text({0.5 * (x0 + x1) - 0.5 * DrawList::TextWidthPx(l, s), y}, l, s,
+        out_->Text({0.5 * (x0 + x1) - 0.5 * DrawList::TextWidthPx(l, s), y}, l, s,
                   palette::kText.WithAlpha(200));
         y += line_h;
       }
@@ -124,15 +135,15 @@ class Painter {
     const Rgba label = palette::kText.WithAlpha(140);
     for (double x = std::ceil(lo.x / step) * step; x <= hi.x; x += step) {
       const double px = P({x, 0.0}).x;
-      out_.Line({px, m.y0}, {px, m.y1}, w, palette::kGrid);
+      out_->Line({px, m.y0}, {px, m.y1}, w, palette::kGrid);
       const std::string t = Format("%g", x + 0.0);  // + 0.0: no "-0"
-      out_.Text({px + 2 * u_, m.y1 - 10 * s}, t, s, label);
+      out_->Text({px + 2 * u_, m.y1 - 10 * s}, t, s, label);
     }
     for (double y = std::ceil(lo.y / step) * step; y <= hi.y; y += step) {
       const double py = P({0.0, y}).y;
-      out_.Line({m.x0, py}, {m.x1, py}, w, palette::kGrid);
+      out_->Line({m.x0, py}, {m.x1, py}, w, palette::kGrid);
       const std::string t = Format("%g", y + 0.0);
-      out_.Text({m.x0 + 3 * u_, py - 9 * s}, t, s, label);
+      out_->Text({m.x0 + 3 * u_, py - 9 * s}, t, s, label);
     }
   }
 
@@ -145,7 +156,7 @@ class Painter {
       for (const auto& h : poly.holes) rings.push_back(P(h));
       std::vector<const std::vector<Vec2>*> ptrs;
       for (const auto& r : rings) ptrs.push_back(&r);
-      out_.FillPolygon(ptrs, palette::kSolid);
+      out_->FillPolygon(ptrs, palette::kSolid);
     }
   }
 
@@ -174,7 +185,7 @@ class Painter {
         const double s = w.s_begin_m + (w.s_end_m - w.s_begin_m) * k / kSamples;
         ring.push_back(P(WallPoint(w, s) - n * half[k]));
       }
-      out_.FillPolygon({&ring}, palette::kEstimate.WithAlpha(55));
+      out_->FillPolygon({&ring}, palette::kEstimate.WithAlpha(55));
     }
   }
 
@@ -188,13 +199,13 @@ class Painter {
     const int count = only_middle ? 1 : std::max(1, static_cast<int>(Px(len_m) / (40.0 * u_)));
     for (int i = 0; i < count; ++i) {
       const Vec2 base = a_world + d * ((i + 0.5) / count);
-      out_.Line(P(base), P(base + n * (length_px / cam_.px_per_m)), width_px, color);
+      out_->Line(P(base), P(base + n * (length_px / cam_.px_per_m)), width_px, color);
     }
   }
 
   void TrueWalls() {
     for (const TrueWallMark& w : scene_.true_walls) {
-      out_.Line(P(w.a), P(w.b), 1.25 * u_, palette::kTrueWall);
+      out_->Line(P(w.a), P(w.b), 1.25 * u_, palette::kTrueWall);
       Ticks(w.a, w.b, 5.0 * u_, 1.25 * u_, palette::kTrueWall, /*only_middle=*/false);
     }
   }
@@ -205,14 +216,14 @@ class Painter {
     // Directions in pixel space (y flipped).
     const Vec2 ua_w = UnitVector(phi_c_rad), ub_w = UnitVector(phi_c_rad + kPi / 2);
     const Vec2 ua{ua_w.x, -ua_w.y}, ub{ub_w.x, -ub_w.y};
-    out_.Polyline({c + ua * arm_px, c, c + ub * arm_px}, width_px, color, false, 0.0);
+    out_->Polyline({c + ua * arm_px, c, c + ub * arm_px}, width_px, color, false, 0.0);
   }
 
   void TrueCorners() {
     for (const TrueCornerMark& k : scene_.true_corners) {
       const Rgba color = k.concave ? palette::kConcave : palette::kConvex;
       if (!k.right_angle) {
-        out_.Disc(P(k.p), 3.5 * u_, color);
+        out_->Disc(P(k.p), 3.5 * u_, color);
         continue;
       }
       // Offset into free space (inside Q for concave, outside for convex) so the glyph
@@ -225,15 +236,15 @@ class Painter {
   }
 
   void Paths() {
-    out_.Polyline(P(scene_.dead_reckoning_path), 1.75 * u_, palette::kDeadReckoning);
-    out_.Polyline(P(scene_.estimated_path), 2.5 * u_, palette::kEstimate);
-    out_.Polyline(P(scene_.true_path), 1.25 * u_, palette::kTruePath);
+    out_->Polyline(P(scene_.dead_reckoning_path), 1.75 * u_, palette::kDeadReckoning);
+    out_->Polyline(P(scene_.estimated_path), 2.5 * u_, palette::kEstimate);
+    out_->Polyline(P(scene_.true_path), 1.25 * u_, palette::kTruePath);
   }
 
   void EstimatedWalls() {
     for (const EstimatedWall& w : scene_.estimated_walls) {
       const Vec2 a = WallPoint(w, w.s_begin_m), b = WallPoint(w, w.s_end_m);
-      out_.Line(P(a), P(b), 3.0 * u_, palette::kEstimate);
+      out_->Line(P(a), P(b), 3.0 * u_, palette::kEstimate);
       // Orientation: one tick towards the free side (left of φ_w).
       const Vec2 dir = UnitVector(w.phi_rad) * (w.s_end_m >= w.s_begin_m ? 1.0 : -1.0);
       Ticks(a, a + dir * std::abs(w.s_end_m - w.s_begin_m), 6.0 * u_, 2.0 * u_,
@@ -245,10 +256,10 @@ class Painter {
     const PixelEllipse e = EllipseInPixels(cov, cam_.px_per_m, kChi2TwoDof95);
     const Vec2 c = P(center_world);
     if (e.semi_a_px < 0.75 * width_px) {
-      out_.Disc(c, 0.75 * width_px, color);  // smaller than a line: a dot says as much
+      out_->Disc(c, 0.75 * width_px, color);  // smaller than a line: a dot says as much
       return;
     }
-    out_.EllipseOutline(c, e.semi_a_px, std::max(e.semi_b_px, 0.0), e.angle_rad, width_px, color);
+    out_->EllipseOutline(c, e.semi_a_px, std::max(e.semi_b_px, 0.0), e.angle_rad, width_px, color);
   }
 
   void EstimatedCorners() {
@@ -264,19 +275,19 @@ class Painter {
     const Pose2& r = *scene_.robot;
     const Vec2 c = P(r.translation());
     const double rad = Px(scene_.robot_radius_m);
-    out_.Disc(c, rad, palette::kRobotFill);
-    out_.Ring(c, rad, 1.5 * u_, palette::kRobotOutline);
-    out_.Line(c, P(r * Vec2{scene_.robot_radius_m, 0.0}), 1.5 * u_, palette::kRobotOutline);
+    out_->Disc(c, rad, palette::kRobotFill);
+    out_->Ring(c, rad, 1.5 * u_, palette::kRobotOutline);
+    out_->Line(c, P(r * Vec2{scene_.robot_radius_m, 0.0}), 1.5 * u_, palette::kRobotOutline);
   }
 
   void Rays() {
     for (const Ray& ray : scene_.rays) {
-      if (!ray.hit) out_.Line(P(ray.from), P(ray.to), 1.0 * u_, palette::kBeam.WithAlpha(80));
+      if (!ray.hit) out_->Line(P(ray.from), P(ray.to), 1.0 * u_, palette::kBeam.WithAlpha(80));
     }
     for (const Ray& ray : scene_.rays) {
       if (!ray.hit) continue;
-      out_.Line(P(ray.from), P(ray.to), 1.5 * u_, palette::kBeam);
-      out_.Disc(P(ray.to), 3.0 * u_, palette::kBeam);
+      out_->Line(P(ray.from), P(ray.to), 1.5 * u_, palette::kBeam);
+      out_->Disc(P(ray.to), 3.0 * u_, palette::kBeam);
     }
   }
 
@@ -295,12 +306,12 @@ class Painter {
         fan.push_back(c + Vec2{std::cos(a), -std::sin(a)} * len);
       }
       for (std::size_t i = 1; i + 1 < fan.size(); ++i) {
-        out_.Triangle(fan[0], fan[i], fan[i + 1], palette::kEstimate.WithAlpha(50));
+        out_->Triangle(fan[0], fan[i], fan[i + 1], palette::kEstimate.WithAlpha(50));
       }
     }
     if (scene_.estimated_pose_cov_xy) Ellipse(e.translation(), *scene_.estimated_pose_cov_xy, palette::kEstimate, 1.5 * u_);
     Arrow(c, e.theta_rad, len, 2.0 * u_, palette::kEstimate);
-    out_.Disc(c, 2.5 * u_, palette::kEstimate);
+    out_->Disc(c, 2.5 * u_, palette::kEstimate);
   }
 
   // An arrow from c (pixels) along world heading θ.
@@ -308,8 +319,8 @@ class Painter {
     const Vec2 d{std::cos(heading_rad), -std::sin(heading_rad)};
     const Vec2 tip = c + d * length_px;
     const double head = 4.0 * width_px;
-    out_.Line(c, tip - d * (0.8 * head), width_px, color);
-    out_.Triangle(tip, tip - d * head + Perp(d) * (0.5 * head), tip - d * head - Perp(d) * (0.5 * head), color);
+    out_->Line(c, tip - d * (0.8 * head), width_px, color);
+    out_->Triangle(tip, tip - d * head + Perp(d) * (0.5 * head), tip - d * head - Perp(d) * (0.5 * head), color);
   }
 
   void StartPose() {
@@ -326,11 +337,11 @@ class Painter {
         const double a = 2.0 * kPi * (k + j / 4.0) / dashes;
         arc.push_back(c + Vec2{std::cos(a), std::sin(a)} * rad);
       }
-      out_.Polyline(arc, 1.25 * u_, palette::kText, false, 0.0);
+      out_->Polyline(arc, 1.25 * u_, palette::kText, false, 0.0);
     }
     Arrow(c, s.theta_rad, std::max(rad, 10.0 * u_), 1.5 * u_, palette::kText);
     const double ts = 1.5 * u_;
-    out_.Text(c + Vec2{rad + 3.0 * u_, rad}, "start", ts, palette::kText);
+    out_->Text(c + Vec2{rad + 3.0 * u_, rad}, "start", ts, palette::kText);
   }
 
   // --- panel ---------------------------------------------------------------------------
@@ -383,31 +394,32 @@ class Painter {
     const Vec2 l = left_mid, r = left_mid + Vec2{w, 0.0};
     switch (e.swatch) {
       case Swatch::kFill:
-        out_.Rect(l - Vec2{0.0, 0.5 * h}, r + Vec2{0.0, 0.5 * h}, e.color);
+        out_->Rect(l - Vec2{0.0, 0.5 * h}, r + Vec2{0.0, 0.5 * h}, e.color);
         break;
       case Swatch::kLine:
-        out_.Line(l, r, 2.5 * u_, e.color);
+        out_->Line(l, r, 2.5 * u_, e.color);
         break;
       case Swatch::kDashed:
-        out_.DashedLine(l, r, 2.0 * u_, 5.0 * u_, 3.0 * u_, e.color);
+        out_->DashedLine(l, r, 2.0 * u_, 5.0 * u_, 3.0 * u_, e.color);
         break;
       case Swatch::kBeam:
-        out_.Line(l, r, 1.5 * u_, e.color);
-        out_.Disc(r, 3.0 * u_, e.color);
+        out_->Line(l, r, 1.5 * u_, e.color);
+        out_->Disc(r, 3.0 * u_, e.color);
         break;
       case Swatch::kDimBeam:
-        out_.Line(l, r, 1.0 * u_, e.color);
+        out_->Line(l, r, 1.0 * u_, e.color);
         break;
       case Swatch::kLGlyph: {
         const Vec2 c = l + Vec2{0.5 * w - 0.5 * h, 0.5 * h};
-        out_.Polyline({c + Vec2{h, 0.0}, c, c - Vec2{0.0, h}}, 2.5 * u_, e.color, false, 0.0);
+        out_->Polyline({c + Vec2{h, 0.0}, c, c - Vec2{0.0, h}}, 2.5 * u_, e.color, false, 0.0);
         break;
       }
       case Swatch::kEllipse:
-        out_.EllipseOutline(l + Vec2{0.5 * w, 0.0}, 0.45 * w, 0.35 * h, 0.0, 1.5 * u_, e.color);
+        out_->EllipseOutline(l + Vec2{0.5 * w, 0.0}, 0.45 * w, 0.35 * h, 0.0, 1.5 * u_, e.color);
         break;
       case Swatch::kDisc:
-        out_.Ring(l + Vec2{0.5 * w, 0.0}, 0.45 * h, 1.5 * u_, e.color);
+        out_->Disc(l + Vec2{0.5 * w, 0.0}, 0.6 * h, palette::kRobotFill);
+        out_->Ring(l + Vec2{0.5 * w, 0.0}, 0.6 * h, 1.5 * u_, e.color);
         break;
       case Swatch::kArrow:
         Arrow(l, 0.0, w, 1.5 * u_, e.color);
@@ -450,27 +462,31 @@ class Painter {
     const double len = Px(metres);
     const double w = 3.0 * u_;
     const Vec2 a = bottom_left, b = bottom_left + Vec2{len, 0.0};
-    out_.Line(a, b, w, palette::kText);
-    out_.Line(a + Vec2{0.0, 0.5 * w}, a - Vec2{0.0, 8.0 * u_}, 1.5 * u_, palette::kText);
-    out_.Line(b + Vec2{0.0, 0.5 * w}, b - Vec2{0.0, 8.0 * u_}, 1.5 * u_, palette::kText);
+    out_->Line(a, b, w, palette::kText);
+    out_->Line(a + Vec2{0.0, 0.5 * w}, a - Vec2{0.0, 8.0 * u_}, 1.5 * u_, palette::kText);
+    out_->Line(b + Vec2{0.0, 0.5 * w}, b - Vec2{0.0, 8.0 * u_}, 1.5 * u_, palette::kText);
     const std::string label = metres >= 1.0 ? Format("%g m", metres) : Format("%g cm", metres * 100.0);
     const double s = TextScale();
-    out_.Text({0.5 * (a.x + b.x) - 0.5 * DrawList::TextWidthPx(label, s),
+    out_->Text({0.5 * (a.x + b.x) - 0.5 * DrawList::TextWidthPx(label, s),
                a.y - 10.0 * u_ - DrawList::kCapHeightUnits * s},
               label, s, palette::kText);
   }
 
-  void Panel() {
+  // The panel's static part (background, title, legend, scale bar) or its dynamic part (the
+  // info lines: time, errors, hypotheses).
+  void Panel(bool dynamic) {
     if (!layout_.panel) {
-      if (scene_.scale_bar) {
+      if (scene_.scale_bar && !dynamic) {
         const PixelRect& m = layout_.map;
         ScaleBar({m.x0 + 16.0 * u_, m.y1 - 14.0 * u_}, 0.25 * m.width());
       }
       return;
     }
     const PixelRect& p = *layout_.panel;
-    out_.Rect({p.x0, p.y0}, {p.x1, p.y1}, palette::kPanel);
-    out_.Line({p.x0 + 0.5 * u_, p.y0}, {p.x0 + 0.5 * u_, p.y1}, 1.0 * u_, palette::kPanelRule);
+    if (!dynamic) {
+      out_->Rect({p.x0, p.y0}, {p.x1, p.y1}, palette::kPanel);
+      out_->Line({p.x0 + 0.5 * u_, p.y0}, {p.x0 + 0.5 * u_, p.y1}, 1.0 * u_, palette::kPanelRule);
+    }
     const double pad = 18.0 * u_;
     const double x = p.x0 + pad;
     double y = p.y0 + pad;
@@ -478,23 +494,24 @@ class Painter {
     const double line_h = DrawList::kLineHeightUnits * s + 4.0 * u_;
     if (!scene_.overlay.title.empty()) {
       const double ts = 2.25 * u_;
-      out_.Text({x, y}, scene_.overlay.title, ts, palette::kText);
+      if (!dynamic) out_->Text({x, y}, scene_.overlay.title, ts, palette::kText);
       y += DrawList::kLineHeightUnits * ts + 8.0 * u_;
     }
     for (const std::string& l : InfoLines()) {
-      out_.Text({x, y}, l, s, palette::kText);
+      if (dynamic) out_->Text({x, y}, l, s, palette::kText);
       y += line_h;
     }
+    if (dynamic) return;
     if (scene_.legend) {
       const std::vector<LegendEntry> entries = LegendEntries();
       if (!entries.empty()) {
         y += 10.0 * u_;
-        out_.Line({x, y}, {p.x1 - pad, y}, 1.0 * u_, palette::kPanelRule);
+        out_->Line({x, y}, {p.x1 - pad, y}, 1.0 * u_, palette::kPanelRule);
         y += 14.0 * u_;
         const double sw = 30.0 * u_, sh = 10.0 * u_;
         for (const LegendEntry& e : entries) {
           DrawSwatch(e, {x, y + 0.5 * DrawList::kCapHeightUnits * s}, sw, sh);
-          out_.Text({x + sw + 10.0 * u_, y}, e.label, s, palette::kText);
+          out_->Text({x + sw + 10.0 * u_, y}, e.label, s, palette::kText);
           y += line_h;
         }
       }
@@ -506,7 +523,7 @@ class Painter {
   const Layout& layout_;
   const Camera& cam_;
   const double u_;
-  DrawList& out_;
+  DrawList* out_{nullptr};
 };
 
 }  // namespace
@@ -525,9 +542,11 @@ PixelEllipse EllipseInPixels(const Cov2& c, double px_per_m, double chi2) {
   return e;
 }
 
-void PaintScene(const Scene& scene, const Layout& layout, DrawList* out) {
-  out->Clear();
-  Painter(scene, layout, out).Paint();
+void PaintScene(const Scene& scene, const Layout& layout, DrawList* background,
+                DrawList* foreground) {
+  background->Clear();
+  foreground->Clear();
+  Painter(scene, layout).Paint(background, foreground);
 }
 
 }  // namespace irslam::render
