@@ -1,10 +1,13 @@
 #include "worlds/world_loader.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string_view>
 
@@ -134,8 +137,8 @@ class TrackingSax : public nlohmann::json_sax<Json> {
  private:
   struct Level {
     bool object;
-    int index;        // arrays: index of the current element
-    std::string key;  // objects: the current key
+    int index;                        // arrays: index of the current element
+    std::string key;                  // objects: the current key
     std::vector<std::string> seen{};  // objects: keys so far
   };
 
@@ -538,6 +541,109 @@ class Reader {
   std::string file_;
 };
 
+// Finds where the value at a JSON pointer (as the Reader spells it: raw keys, "/" for the
+// root) starts in text that nlohmann has already accepted, by a small recursive scan.
+class PointerLocator {
+ public:
+  PointerLocator(const std::string& text, const std::string& target)
+      : text_(text), target_(target) {}
+
+  std::optional<std::size_t> Find() {
+    Value("/");
+    return found_;
+  }
+
+ private:
+  void Space() {
+    while (i_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[i_]))) ++i_;
+  }
+  std::string String() {  // at the opening quote; returns the decoded text (\uXXXX kept raw)
+    std::string out;
+    for (++i_; i_ < text_.size() && text_[i_] != '"'; ++i_) {
+      if (text_[i_] == '\\' && i_ + 1 < text_.size()) {
+        ++i_;
+        const char c = text_[i_];
+        out += c == 'n'   ? '\n'
+               : c == 't' ? '\t'
+               : c == 'r' ? '\r'
+               : c == 'b' ? '\b'
+               : c == 'f' ? '\f'
+                          : c;
+        if (c == 'u') out += "u";
+      } else {
+        out += text_[i_];
+      }
+    }
+    ++i_;  // closing quote
+    return out;
+  }
+  static std::string Child(const std::string& path, const std::string& key) {
+    return (path == "/" ? "" : path) + "/" + key;
+  }
+  void Value(const std::string& path) {
+    Space();
+    if (i_ >= text_.size() || found_) return;
+    if (path == target_) {
+      found_ = i_;
+      return;
+    }
+    const char c = text_[i_];
+    if (c == '{') {
+      ++i_;
+      for (;;) {
+        Space();
+        if (i_ >= text_.size() || text_[i_] == '}') break;
+        if (text_[i_] == ',') {
+          ++i_;
+          continue;
+        }
+        const std::string key = String();
+        Space();
+        ++i_;  // ':'
+        Value(Child(path, key));
+        if (found_) return;
+      }
+      ++i_;
+    } else if (c == '[') {
+      ++i_;
+      for (std::size_t index = 0;; ++index) {
+        Space();
+        if (i_ >= text_.size() || text_[i_] == ']') break;
+        if (text_[i_] == ',') ++i_;
+        Space();
+        if (i_ >= text_.size() || text_[i_] == ']') break;
+        Value(Child(path, std::to_string(index)));
+        if (found_) return;
+      }
+      ++i_;
+    } else if (c == '"') {
+      String();
+    } else {
+      while (i_ < text_.size() && !std::strchr(",]} \t\r\n", text_[i_])) ++i_;
+    }
+  }
+
+  const std::string& text_;
+  const std::string& target_;
+  std::size_t i_{0};
+  std::optional<std::size_t> found_;
+};
+
+// "FILE: /path: message" → "FILE: /path: message (line L, column C)" when /path is found.
+std::string WithLocation(const std::string& message, const std::string& text,
+                         const std::string& source_name) {
+  const std::string prefix = source_name + ": /";
+  if (message.rfind(prefix, 0) != 0) return message;
+  const std::size_t path_begin = source_name.size() + 2;
+  const std::size_t path_end = message.find(": ", path_begin);
+  if (path_end == std::string::npos) return message;
+  const std::string path = message.substr(path_begin, path_end - path_begin);
+  const std::optional<std::size_t> at = PointerLocator(text, path).Find();
+  if (!at) return message;
+  const auto [line, column] = LineColumn(text, *at);
+  return message + " (line " + std::to_string(line) + ", column " + std::to_string(column) + ")";
+}
+
 Json ParseJson(const std::string& text, const std::string& source_name) {
   Json root;
   TrackingSax sax(root);
@@ -566,9 +672,13 @@ Json ParseJson(const std::string& text, const std::string& source_name) {
 
 World ParseWorld(const std::string& json_text, const std::string& source_name) {
   const Json root = ParseJson(json_text, source_name);
-  World world = Reader(source_name).Document(root);
-  ValidateWorldGeometry(world);
-  return world;
+  try {
+    World world = Reader(source_name).Document(root);
+    ValidateWorldGeometry(world);
+    return world;
+  } catch (const WorldError& e) {
+    throw WorldError(WithLocation(e.what(), json_text, source_name));
+  }
 }
 
 World LoadWorld(const std::string& path) {

@@ -202,6 +202,21 @@ TEST(WorldLoaderTest, ReportsLineAndColumnOfASyntaxError) {
   EXPECT_NE(message.find("JSON syntax error near /walls/"), std::string::npos) << message;
 }
 
+TEST(WorldLoaderTest, AppendsLineAndColumnOfTheOffendingValue) {
+  const std::string message = ParseErrorOf(
+      "{\n"
+      "  \"name\": \"x\",\n"
+      "  \"walls\": [ {\n"
+      "    \"points\": [[0, 0], [4, 0], [4, 3], [0, 3]], \"closed\": true,\n"
+      "    \"thickness\": -1 } ],\n"
+      "  \"start\": {\"x\": 1, \"y\": 1}\n"
+      "}\n");
+  // "-1" starts at column 18 of line 5.
+  EXPECT_EQ(message,
+            "inline.json: /walls/0/thickness: expected thickness in metres > 0, got -1 "
+            "(line 5, column 18)");
+}
+
 TEST(WorldLoaderTest, ReportsAMissingFile) {
   const std::string message = ErrorOf("/nonexistent/world.json");
   EXPECT_NE(message.find("/nonexistent/world.json: cannot open"), std::string::npos) << message;
