@@ -27,8 +27,9 @@
 // Geometry rules checked after the keys (ValidateWorldGeometry): the start lies in free
 // space, the robot body clears every wall and obstacle, and the free space is closed.
 //
-// Messages read "FILE: /json/pointer: expected …, got …"; JSON syntax errors and numbers that
-// overflow a double read "FILE:LINE:COLUMN: …".
+// Messages read "FILE: /json/pointer: expected …, got … (line L, column C)", the location
+// being where the offending value starts; JSON syntax errors and numbers that overflow a
+// double read "FILE:LINE:COLUMN: …"; a repeated key "FILE: /pointer: expected each key once …".
 
 namespace irslam::worlds {
 
