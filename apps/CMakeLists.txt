@@ -9,7 +9,10 @@ add_library(irslam_app
   run_outputs.cc
   run_command.cc
   mc_command.cc
+  calibrate_command.cc
+  odometry_calibration.cc
   world_commands.cc
+  scene_builder.cc
 )
 add_library(irslam::app ALIAS irslam_app)
 target_link_libraries(irslam_app

@@ -90,6 +90,17 @@ void RegisterCommands(CLI::App& cli, CommandSet& c) {
   imp->add_flag("--overwrite", c.import_r2v.overwrite, "Replace the output if it exists");
   imp->callback([&c] { c.chosen = [&c] { return ImportR2vCommand(c.import_r2v); }; });
 
+  CLI::App* cal = cli.add_subcommand("calibrate-odometry",
+      "Fit the odometry noise sigma_u = a_u*|u| + b_u to the simulator's real encoder error");
+  cal->add_option("WORLDS", c.calibrate.world_paths, "World files to drive in")->required();
+  cal->add_option("--runs", c.calibrate.runs, "Seeds per world")->check(CLI::Range(1, 1000))->capture_default_str();
+  cal->add_option("--duration", c.calibrate.duration_s, "Simulated seconds per run")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  cal->add_option("--window", c.calibrate.window_s, "Error window (s)")
+      ->check(CLI::Range(0.01, 60.0))->capture_default_str();
+  cal->add_option("--seed", c.calibrate.seed, "First seed")->capture_default_str();
+  cal->callback([&c] { c.chosen = [&c] { return CalibrateOdometryCommand(c.calibrate); }; });
+
   CLI::App* gen = cli.add_subcommand("generate", "Generate a random rectilinear apartment (valid by construction)");
   gen->add_option("--rooms", c.generate.rooms, "Number of rooms")->check(CLI::Range(1, 40))->capture_default_str();
   gen->add_option("--seed", c.generate.seed, "Seed")->capture_default_str();

@@ -70,7 +70,16 @@ struct GenerateOptions {
   bool overwrite{false};
 };
 
+struct CalibrateOptions {
+  std::vector<std::string> world_paths;
+  int runs{4};
+  double duration_s{600.0};
+  double window_s{1.0};
+  std::uint64_t seed{1};
+};
+
 int RunCommand(const RunOptions& options);
+int CalibrateOdometryCommand(const CalibrateOptions& options);
 // The run configuration a set of run options describes (reads --script).
 struct RunConfig;
 RunConfig MakeRunConfig(const RunOptions& options);
@@ -88,6 +97,7 @@ struct CommandSet {
   McOptions mc;
   ImportOptions import_r2v;
   GenerateOptions generate;
+  CalibrateOptions calibrate;
   std::function<int()> chosen;
 
   int Dispatch() const { return chosen(); }

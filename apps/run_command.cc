@@ -10,6 +10,12 @@
 #include "apps/progress_bar.h"
 #include "apps/run_metrics.h"
 #include "apps/run_outputs.h"
+#include "apps/scene_builder.h"
+#include "render/frame_clock.h"
+#include "render/png.h"
+#include "render/render_error.h"
+#include "render/renderer.h"
+#include "render/video_writer.h"
 #include "core/angle.h"
 #include "worlds/true_map.h"
 #include "worlds/world_loader.h"
@@ -89,16 +95,72 @@ int RunCommand(const RunOptions& o) {
   const worlds::World world = worlds::LoadWorld(o.world_path);
   const worlds::TrueMap true_map = worlds::ComputeTrueMap(world);
   const RunConfig config = MakeRunConfig(o);
+
+  // Every output is checked before the run starts, so a bad path or a missing ffmpeg costs
+  // nothing.
   PrepareOutputDir(o.out_dir, kRunOutputs, o.overwrite);
+  if (!o.png_path.empty()) CheckWritableFile(o.png_path, o.overwrite);
+  if (!o.frames_dir.empty()) PrepareOutputDir(o.frames_dir, {"frame_000000.png"}, o.overwrite);
+  std::unique_ptr<render::VideoWriter> video;
+  if (!o.video_path.empty()) {
+    CheckWritableFile(o.video_path, o.overwrite);
+    try {
+      const render::VideoFormat format = render::VideoWriter::FormatForPath(o.video_path);
+      render::VideoWriter::CheckFfmpeg("ffmpeg", format);
+    } catch (const render::RenderError& e) {
+      throw UsageError(std::string("--video ") + o.video_path + ": " + e.what());
+    }
+  }
+  const bool pictures = !o.png_path.empty() || !o.frames_dir.empty() || !o.video_path.empty();
+  std::unique_ptr<render::Renderer> renderer;
+  std::unique_ptr<SceneBuilder> scenes;
+  if (pictures) {
+    render::RendererOptions ro;
+    ro.width_px = o.width;
+    ro.height_px = o.height;
+    renderer = std::make_unique<render::Renderer>(ro);
+    scenes = std::make_unique<SceneBuilder>(world);  // LoadWorld fills in default sensors
+  }
+  if (!o.video_path.empty()) {
+    render::VideoOptions vo;
+    vo.path = o.video_path;
+    vo.width_px = o.width;
+    vo.height_px = o.height;
+    vo.fps = o.fps;
+    video = std::make_unique<render::VideoWriter>(vo);
+  }
+
+  StepObserver observer;
+  render::FrameClock clock(o.fps, o.speedup);
+  render::Image image;
+  std::int64_t frame_index = 0;
+  if (!o.frames_dir.empty() || video) {
+    observer = [&](const StepView& view) {
+      if (!clock.Due(view.sim.time_s())) return;
+      renderer->Render(scenes->Build(view, o.speedup), &image);
+      if (!o.frames_dir.empty()) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(frame_index));
+        render::WritePng(image, (std::filesystem::path(o.frames_dir) / name).string());
+      }
+      if (video) video->AddFrame(image);
+      ++frame_index;
+      while (clock.Due(view.sim.time_s())) clock.Advance();
+    };
+  }
 
   ProgressBar bar(world.name, !o.quiet && ProgressBar::StderrIsTerminal());
-  const RunResult result = Run(world, config, {}, [&bar](double f) { bar.Update(f); });
+  const RunResult result = Run(world, config, observer, [&bar](double f) { bar.Update(f); });
   bar.Finish();
+  if (video) video->Close();
+  if (!o.png_path.empty()) {
+    render::WritePng(renderer->Render(scenes->BuildFinal(result, config.estimator)), o.png_path);
+  }
 
   const RunMetrics metrics = ComputeMetrics(world, true_map, config, result);
   const std::filesystem::path dir(o.out_dir);
   WriteMetrics(dir / "metrics.json", metrics);
-  WriteTrajectoryCsv(dir / "trajectory.csv", result, world.robot.sensors.empty() ? 2 : world.robot.sensors.size());
+  WriteTrajectoryCsv(dir / "trajectory.csv", result, world.robot.sensors.size());
   WriteMapJson(dir / "map.json", result, config);
   if (!o.quiet) std::printf("%s\n", SummaryLine(metrics).c_str());
   return 0;

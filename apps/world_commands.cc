@@ -5,6 +5,9 @@
 
 #include "apps/commands.h"
 #include "apps/output_guard.h"
+#include "render/png.h"
+#include "render/renderer.h"
+#include "render/world_preview.h"
 #include "worlds/r2v_import.h"
 #include "worlds/true_map.h"
 #include "worlds/world_loader.h"
@@ -38,7 +41,14 @@ int ValidateCommand(const ValidateOptions& options) {
 }
 
 int RenderCommand(const RenderOptions& options) {
-  throw UsageError("render: not available in this build yet");
+  CheckWritableFile(options.out_path, options.overwrite);
+  const worlds::World world = worlds::LoadWorld(options.world_path);
+  render::RendererOptions ro;
+  ro.width_px = options.width;
+  ro.height_px = options.height;
+  render::Renderer renderer(ro);
+  render::WritePng(renderer.Render(render::MakeWorldPreview(world)), options.out_path);
+  return 0;
 }
 
 int ImportR2vCommand(const ImportOptions& options) {

@@ -1,0 +1,31 @@
+// `irslam calibrate-odometry`: re-derives the estimator's odometry noise from simulation.
+#include <cstdio>
+
+#include "apps/commands.h"
+#include "apps/odometry_calibration.h"
+#include "worlds/world_loader.h"
+
+namespace irslam::app {
+
+int CalibrateOdometryCommand(const CalibrateOptions& o) {
+  std::vector<CalibrationWindowError> windows;
+  for (const std::string& path : o.world_paths) {
+    const worlds::World world = worlds::LoadWorld(path);
+    for (int i = 0; i < o.runs; ++i) {
+      RunConfig config;
+      config.seed = o.seed + static_cast<std::uint64_t>(i);
+      config.duration_s = o.duration_s;
+      const RunResult run = Run(world, config);
+      const auto w = OdometryWindowErrors(world.robot, run, o.window_s);
+      windows.insert(windows.end(), w.begin(), w.end());
+    }
+  }
+  const OdometryCalibration cal = FitOdometryNoise(windows);
+  std::printf("{\n  \"a_u\": %.4f,\n  \"b_u\": %.4f,\n  \"windows\": %d,\n  \"window_s\": %.3f,\n"
+              "  \"mean_log_likelihood\": %.4f,\n  \"mean_normalised_error\": %.4f\n}\n",
+              cal.noise.a_u, cal.noise.b_u, cal.windows, o.window_s, cal.mean_log_likelihood,
+              cal.mean_normalised_error);
+  return 0;
+}
+
+}  // namespace irslam::app

@@ -1,0 +1,95 @@
+#include "apps/odometry_calibration.h"
+
+#include <cmath>
+#include <limits>
+
+#include "core/angle.h"
+
+namespace irslam::app {
+
+std::vector<CalibrationWindowError> OdometryWindowErrors(const worlds::RobotDef& robot,
+                                                         const RunResult& run, double window_s) {
+  const double counts_per_m = robot.encoder_counts_per_rev / (2.0 * kPi * robot.wheel_radius_m);
+  const int per_window = std::max(1, static_cast<int>(std::lround(window_s * robot.encoder_rate_hz)));
+  std::vector<CalibrationWindowError> out;
+  CalibrationWindowError left, right;
+  Pose2 previous = run.steps.empty() ? Pose2{} : run.steps.front().truth;
+  for (std::size_t k = 1; k < run.steps.size(); ++k) {
+    const StepRecord& s = run.steps[k];
+    const double dtheta = WrapAngle(s.truth.theta_rad - previous.theta_rad);
+    const double mid = previous.theta_rad + 0.5 * dtheta;
+    const double ds = (s.truth.x - previous.x) * std::cos(mid) + (s.truth.y - previous.y) * std::sin(mid);
+    previous = s.truth;
+    const double true_left = (ds - 0.5 * robot.wheel_base_m * dtheta) * counts_per_m;
+    const double true_right = (ds + 0.5 * robot.wheel_base_m * dtheta) * counts_per_m;
+    for (auto [w, measured, truth] :
+         {std::tuple{&left, s.ticks_left, true_left}, std::tuple{&right, s.ticks_right, true_right}}) {
+      w->error_counts += measured - truth;
+      w->sum_abs_u += std::abs(measured);
+      w->sum_u2 += static_cast<double>(measured) * measured;
+      ++w->intervals;
+    }
+    if (left.intervals == per_window) {
+      out.push_back(left);
+      out.push_back(right);
+      left = right = {};
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// Mean log-likelihood of the window errors under σ_u = a|u| + b, and the mean e²/v.
+std::pair<double, double> Score(const std::vector<CalibrationWindowError>& windows, double a,
+                                double b) {
+  double ll = 0.0, normalised = 0.0;
+  for (const CalibrationWindowError& w : windows) {
+    // Σ (a|u_i| + b)² = a² Σu_i² + 2ab Σ|u_i| + n b²
+    const double v = a * a * w.sum_u2 + 2.0 * a * b * w.sum_abs_u + w.intervals * b * b;
+    if (v <= 0.0) return {-std::numeric_limits<double>::infinity(), 0.0};
+    const double e2 = w.error_counts * w.error_counts;
+    ll += -0.5 * (std::log(2.0 * kPi * v) + e2 / v);
+    normalised += e2 / v;
+  }
+  const double n = static_cast<double>(windows.size());
+  return {ll / n, normalised / n};
+}
+
+}  // namespace
+
+OdometryCalibration FitOdometryNoise(const std::vector<CalibrationWindowError>& windows) {
+  OdometryCalibration best;
+  best.windows = static_cast<int>(windows.size());
+  best.mean_log_likelihood = -std::numeric_limits<double>::infinity();
+  if (windows.empty()) return best;
+  // Coarse grid on a log scale, then two rounds of local refinement.
+  double a_lo = 1e-4, a_hi = 0.5, b_lo = 1e-3, b_hi = 2.0;
+  for (int round = 0; round < 3; ++round) {
+    constexpr int kSteps = 60;
+    double best_a = best.noise.a_u, best_b = best.noise.b_u;
+    for (int i = 0; i <= kSteps; ++i) {
+      const double a = a_lo * std::pow(a_hi / a_lo, static_cast<double>(i) / kSteps);
+      for (int j = 0; j <= kSteps; ++j) {
+        const double b = b_lo * std::pow(b_hi / b_lo, static_cast<double>(j) / kSteps);
+        const auto [ll, normalised] = Score(windows, a, b);
+        if (ll > best.mean_log_likelihood) {
+          best.mean_log_likelihood = ll;
+          best.mean_normalised_error = normalised;
+          best_a = a;
+          best_b = b;
+        }
+      }
+    }
+    best.noise = {best_a, best_b};
+    const double a_step = std::pow(a_hi / a_lo, 2.0 / kSteps);
+    const double b_step = std::pow(b_hi / b_lo, 2.0 / kSteps);
+    a_lo = best_a / a_step;
+    a_hi = best_a * a_step;
+    b_lo = best_b / b_step;
+    b_hi = best_b * b_step;
+  }
+  return best;
+}
+
+}  // namespace irslam::app

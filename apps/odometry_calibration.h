@@ -1,0 +1,51 @@
+// Calibrates the estimator's odometry noise σ_u = a_u·|u| + b_u (SPEC §5.1) from the
+// simulator's real encoder error, slip included.
+//
+// For every encoder interval the counts a perfect, non-slipping wheel of the nominal radius
+// would have produced are recovered from the TRUE motion by inverting the motion model:
+//   Δs, Δθ from consecutive true poses (Δs along θ + Δθ/2),
+//   Θ_{L,R} = Δs ∓ b·Δθ/2,   u_true = Θ · C / (2π r).
+// The error e = u_measured − u_true summed over windows of `window_s` is what the filter's
+// model must explain; under the model its variance is v_W = Σ_{i∈W} (a_u·|u_i| + b_u)².
+// (a_u, b_u) maximise Σ_W ln N(e_W; 0, v_W) over both wheels of every window. Windows, not
+// single intervals: count quantisation is bounded (it telescopes) and must not be read as a
+// random walk, and a window of about a second is the time scale on which the filter sees
+// walls again.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "apps/run_loop.h"
+#include "slam/robot_model.h"
+
+namespace irslam::app {
+
+struct CalibrationWindowError {
+  double error_counts{0.0};    // Σ (u_measured − u_true) over the window, one wheel
+  double sum_abs_u{0.0};       // Σ |u_i|
+  double sum_u2{0.0};          // Σ u_i²
+  int intervals{0};
+};
+
+// The per-wheel window errors of one run.
+std::vector<CalibrationWindowError> OdometryWindowErrors(const worlds::RobotDef& robot,
+                                                         const RunResult& run, double window_s);
+
+struct OdometryCalibration {
+  slam::OdometryNoise noise;
+  int windows{0};
+  double mean_log_likelihood{0.0};
+  // Normalised error e_W²/v_W averaged over windows at the fitted noise: 1 for a model that
+  // describes the error's spread.
+  double mean_normalised_error{0.0};
+};
+
+OdometryCalibration FitOdometryNoise(const std::vector<CalibrationWindowError>& windows);
+
+// The odometry noise the estimators use by default, re-derived by
+//   irslam calibrate-odometry worlds/*.json --runs 4 --duration 600
+// (see README, "Odometry noise calibration"); tests/apps re-derive it on a short run.
+inline constexpr slam::OdometryNoise kCalibratedOdometryNoise{0.05, 0.3};
+
+}  // namespace irslam::app

@@ -1,0 +1,121 @@
+#include "apps/scene_builder.h"
+
+#include <cmath>
+
+#include "render/world_preview.h"
+
+namespace irslam::app {
+namespace {
+
+// Paths are drawn from every 5th step (20 Hz): smooth at any zoom, cheap to draw.
+constexpr std::size_t kPathStride = 5;
+
+render::Cov2 PositionCov(const Cov3& c) { return {c[0], c[1], c[3]}; }
+
+}  // namespace
+
+SceneBuilder::SceneBuilder(const worlds::World& world) : world_(world) {
+  base_ = render::MakeWorldPreview(world);
+  // A run frame shows the world as the robot meets it: no true-map overlay, no grid.
+  base_.true_walls.clear();
+  base_.true_corners.clear();
+  base_.grid = false;
+  base_.start_pose.reset();
+  base_.robot_radius_m = world.robot.radius_m;
+  base_.overlay = {};
+  base_.overlay.title = world.name;
+}
+
+void SceneBuilder::AddPaths(const std::vector<StepRecord>& steps, bool with_estimate,
+                            render::Scene* scene) const {
+  for (std::size_t k = 0; k < steps.size(); k += kPathStride) {
+    scene->true_path.push_back(steps[k].truth.translation());
+    scene->dead_reckoning_path.push_back(steps[k].dead_reckoning.translation());
+    if (with_estimate) scene->estimated_path.push_back(steps[k].estimate.translation());
+  }
+  if (!steps.empty()) {
+    scene->true_path.push_back(steps.back().truth.translation());
+    scene->dead_reckoning_path.push_back(steps.back().dead_reckoning.translation());
+    if (with_estimate) scene->estimated_path.push_back(steps.back().estimate.translation());
+  }
+}
+
+void SceneBuilder::AddMap(const std::vector<slam::MapFeature>& map, render::Scene* scene) {
+  for (const slam::MapFeature& f : map) {
+    if (f.type == slam::MapFeature::Type::kWall) {
+      render::EstimatedWall w;
+      w.r_m = f.params[0];
+      w.phi_rad = f.params[1];
+      w.s_begin_m = f.extent_min;
+      w.s_end_m = f.extent_max;
+      w.cov_r_phi = render::Cov2{f.covariance(0, 0), f.covariance(0, 1), f.covariance(1, 1)};
+      scene->estimated_walls.push_back(w);
+    } else {
+      render::EstimatedCorner c;
+      c.p = {f.params[0], f.params[1]};
+      c.phi_c_rad = f.params[2];
+      c.concave = f.type == slam::MapFeature::Type::kConcaveCorner;
+      c.cov_xy = render::Cov2{f.covariance(0, 0), f.covariance(0, 1), f.covariance(1, 1)};
+      scene->estimated_corners.push_back(c);
+    }
+  }
+}
+
+render::Scene SceneBuilder::Build(const StepView& view, std::optional<double> speedup) const {
+  render::Scene scene = base_;
+  const engine::TruthFrame& truth = view.sim.truth();
+  scene.robot = truth.pose;
+  const auto& sensors = world_.robot.sensors;
+  // The beams of the latest scan, drawn from the robot's current pose.
+  for (std::size_t i = 0; i < truth.beams.size() && i < sensors.size(); ++i) {
+    const Pose2 world_from_sensor = truth.pose * sensors[i].robot_from_sensor;
+    const Vec2 from = world_from_sensor.translation();
+    const engine::BeamTruth& beam = truth.beams[i];
+    const Vec2 to = beam.hit ? beam.point
+                             : from + sensors[i].max_range_m * UnitVector(world_from_sensor.theta_rad);
+    scene.rays.push_back({from, to, beam.hit});
+  }
+  const bool with_estimate = view.slam != nullptr;
+  AddPaths(view.steps, with_estimate, &scene);
+  if (!view.steps.empty()) {
+    const StepRecord& last = view.steps.back();
+    scene.overlay.time_s = last.time_s;
+    scene.overlay.odometry_position_error_m = Distance(last.truth.translation(), last.dead_reckoning.translation());
+    if (with_estimate) {
+      scene.estimated_pose = last.estimate;
+      scene.estimated_pose_cov_xy = PositionCov(last.estimate_cov);
+      scene.estimated_heading_var_rad2 = last.estimate_cov[5];
+      scene.overlay.slam_position_error_m = Distance(last.truth.translation(), last.estimate.translation());
+      scene.overlay.slam_heading_error_rad =
+          std::abs(WrapAngle(last.estimate.theta_rad - last.truth.theta_rad));
+      AddMap(view.slam->map(), &scene);
+      if (view.slam->hypotheses() > 1 || speedup) scene.overlay.hypotheses = view.slam->hypotheses();
+    }
+  }
+  scene.overlay.speedup = speedup;
+  return scene;
+}
+
+render::Scene SceneBuilder::BuildFinal(const RunResult& result, const std::string& estimator) const {
+  render::Scene scene = base_;
+  const bool with_estimate = estimator != "none";
+  AddPaths(result.steps, with_estimate, &scene);
+  if (!result.steps.empty()) {
+    const StepRecord& last = result.steps.back();
+    scene.robot = last.truth;
+    scene.overlay.time_s = last.time_s;
+    scene.overlay.odometry_position_error_m = Distance(last.truth.translation(), last.dead_reckoning.translation());
+    if (with_estimate) {
+      scene.estimated_pose = last.estimate;
+      scene.estimated_pose_cov_xy = PositionCov(last.estimate_cov);
+      scene.estimated_heading_var_rad2 = last.estimate_cov[5];
+      scene.overlay.slam_position_error_m = Distance(last.truth.translation(), last.estimate.translation());
+      scene.overlay.slam_heading_error_rad =
+          std::abs(WrapAngle(last.estimate.theta_rad - last.truth.theta_rad));
+    }
+  }
+  AddMap(result.map, &scene);
+  return scene;
+}
+
+}  // namespace irslam::app
