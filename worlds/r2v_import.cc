@@ -779,23 +779,57 @@ World ImportR2vPlan(const R2vPlan& plan, const R2vImportOptions& options,
       ++report.doors_unmatched;
       continue;
     }
-    // Which faces lie on the two sides of the opening's middle?
     const Line& line = lines[best_line];
-    const Vec2 mid = line.origin + 0.5 * (best_t0 + best_t1) * line.dir;
     const Vec2 n = Perp(line.dir);
-    int side_pos = kInSolid, side_neg = kInSolid;
-    for (double off : {half_t + 2.0 / s, half_t + 0.10, half_t + 0.25}) {
-      if (side_pos == kInSolid) side_pos = FaceOf(faces, mid + off * n);
-      if (side_neg == kInSolid) side_neg = FaceOf(faces, mid - off * n);
+    // A wall drawn as two parallel lines closer than one thickness (their boxes merge into
+    // one thick wall): the opening goes through both.
+    struct Cut {
+      int line, piece;
+      double t0, t1;
+    };
+    std::vector<Cut> door_cuts{{best_line, best_piece, best_t0, best_t1}};
+    double reach_pos = 0.0, reach_neg = 0.0;  // how far the companions stand off, m
+    const Vec2 c0 = line.origin + best_t0 * line.dir, c1 = line.origin + best_t1 * line.dir;
+    for (std::size_t li = 0; li < lines.size(); ++li) {
+      if (static_cast<int>(li) == best_line) continue;
+      const Line& other = lines[li];
+      if (std::abs(Cross(line.dir, other.dir)) > 0.02) continue;
+      const double offset = Cross(line.dir, other.origin - line.origin);  // along n
+      if (std::abs(offset) > options.wall_thickness_m + 1e-9) continue;
+      double u0 = Param(other, c0), u1 = Param(other, c1);
+      if (u0 > u1) std::swap(u0, u1);
+      for (std::size_t pi = 0; pi < other.pieces.size(); ++pi) {
+        const Line::Piece& piece = other.pieces[pi];
+        const double lo = std::max(u0, piece.t0), hi = std::min(u1, piece.t1);
+        if (hi - lo < 0.5 * (u1 - u0)) continue;
+        door_cuts.push_back({static_cast<int>(li), static_cast<int>(pi), lo, hi});
+        reach_pos = std::max(reach_pos, offset);
+        reach_neg = std::max(reach_neg, -offset);
+      }
     }
-    auto exterior_side = [&](int f) { return f == kOutside || f == kInSolid || balcony[f]; };
-    if (options.doors == R2vDoorHandling::kKeepClosed || exterior_side(side_pos) ||
-        exterior_side(side_neg)) {
-      if (exterior_side(side_pos) || exterior_side(side_neg)) ++report.doors_exterior;
-      continue;
+    // Which faces lie on the two sides of the opening? Probed at several points along it
+    // (a wall may meet the opening's middle from one side) and a few distances out; an
+    // opening with the outside or a balcony on either side, or a side where every probe
+    // lands in a wall, is exterior.
+    bool exterior = false, found_pos = false, found_neg = false;
+    for (double f : {0.5, 0.3, 0.7, 0.15, 0.85}) {
+      const Vec2 at = line.origin + (best_t0 + f * (best_t1 - best_t0)) * line.dir;
+      for (double side : {1.0, -1.0}) {
+        const double reach = side > 0 ? reach_pos : reach_neg;
+        for (double off : {half_t + 2.0 / s, half_t + 0.10, half_t + 0.25}) {
+          const int face = FaceOf(faces, at + side * (reach + off) * n);
+          if (face == kInSolid) continue;
+          (side > 0 ? found_pos : found_neg) = true;
+          if (face == kOutside || balcony[face]) exterior = true;
+          break;
+        }
+      }
     }
+    exterior = exterior || !found_pos || !found_neg;
+    if (exterior) ++report.doors_exterior;
+    if (exterior || options.doors == R2vDoorHandling::kKeepClosed) continue;
     ++report.doors_cut;
-    cuts[{best_line, best_piece}].push_back({best_t0, best_t1});
+    for (const Cut& c : door_cuts) cuts[{c.line, c.piece}].push_back({c.t0, c.t1});
   }
 
   // Cut pieces: each remaining wall interval. A remnant between an opening and a junction
