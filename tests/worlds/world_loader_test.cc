@@ -247,19 +247,31 @@ void ExpectSameWorld(const World& a, const World& b) {
   EXPECT_EQ(a.start.x, b.start.x);
   EXPECT_EQ(a.start.y, b.start.y);
   // Degrees at the JSON boundary: radians → degrees → radians may move the last bit.
-  EXPECT_NEAR(a.start.theta_rad, b.start.theta_rad, 1e-14);
+  EXPECT_NEAR(a.start.theta_rad, b.start.theta_rad, 2e-12);  // written to 1e-10°
   EXPECT_EQ(a.robot.radius_m, b.robot.radius_m);
   EXPECT_EQ(a.robot.wheel_base_m, b.robot.wheel_base_m);
   EXPECT_EQ(a.robot.encoder_counts_per_rev, b.robot.encoder_counts_per_rev);
+  EXPECT_EQ(a.robot.mass_kg, b.robot.mass_kg);
+  EXPECT_EQ(a.robot.wheel_radius_m, b.robot.wheel_radius_m);
+  EXPECT_EQ(a.robot.max_speed_m_s, b.robot.max_speed_m_s);
+  EXPECT_EQ(a.robot.cruise_speed_m_s, b.robot.cruise_speed_m_s);
+  EXPECT_EQ(a.robot.motor_torque_limit_n_m, b.robot.motor_torque_limit_n_m);
+  EXPECT_EQ(a.robot.wheel_inertia_kg_m2, b.robot.wheel_inertia_kg_m2);
+  EXPECT_EQ(a.robot.caster_weight_fraction, b.robot.caster_weight_fraction);
+  EXPECT_EQ(a.robot.sensor_rate_hz, b.robot.sensor_rate_hz);
+  EXPECT_EQ(a.robot.encoder_rate_hz, b.robot.encoder_rate_hz);
   ASSERT_EQ(a.robot.sensors.size(), b.robot.sensors.size());
   for (std::size_t i = 0; i < a.robot.sensors.size(); ++i) {
     EXPECT_EQ(a.robot.sensors[i].robot_from_sensor.x, b.robot.sensors[i].robot_from_sensor.x);
     EXPECT_EQ(a.robot.sensors[i].robot_from_sensor.y, b.robot.sensors[i].robot_from_sensor.y);
     EXPECT_NEAR(a.robot.sensors[i].robot_from_sensor.theta_rad,
-                b.robot.sensors[i].robot_from_sensor.theta_rad, 1e-14);
+                b.robot.sensors[i].robot_from_sensor.theta_rad, 2e-12);
     EXPECT_EQ(a.robot.sensors[i].max_range_m, b.robot.sensors[i].max_range_m);
     EXPECT_EQ(a.robot.sensors[i].fan_rays, b.robot.sensors[i].fan_rays);
-    EXPECT_NEAR(a.robot.sensors[i].fan_aperture_rad, b.robot.sensors[i].fan_aperture_rad, 1e-15);
+    EXPECT_NEAR(a.robot.sensors[i].fan_aperture_rad, b.robot.sensors[i].fan_aperture_rad, 2e-12);
+    EXPECT_EQ(a.robot.sensors[i].min_range_m, b.robot.sensors[i].min_range_m);
+    EXPECT_EQ(a.robot.sensors[i].noise_rel, b.robot.sensors[i].noise_rel);
+    EXPECT_EQ(a.robot.sensors[i].dropout, b.robot.sensors[i].dropout);
   }
 }
 
@@ -273,6 +285,25 @@ TEST(WorldLoaderTest, WorldToJsonRoundTripsEveryShippedWorld) {
     ExpectSameWorld(original, again);
     EXPECT_EQ(WorldToJson(again), text);  // a fixed point: stable key order and numbers
   }
+}
+
+TEST(WorldLoaderTest, WorldToJsonRoundTripsACustomRobotAndOmitsDefaults) {
+  const World custom = ParseWorld(R"({
+    "name": "custom robot",
+    "walls": [ { "points": [[0, 0], [4, 0], [4, 3], [0, 3]], "closed": true } ],
+    "start": { "x": 2, "y": 1.5, "heading_deg": 123.4 },
+    "robot": { "radius": 0.2, "mass": 4, "sensor_rate_hz": 10,
+               "sensors": [ { "x": 0.2, "y": 0, "heading_deg": 17, "max_range": 1.5,
+                              "dropout": 0.01, "fan_rays": 3, "fan_aperture_deg": 2 } ] } })",
+                                  "custom.json");
+  const std::string text = WorldToJson(custom);
+  ExpectSameWorld(custom, ParseWorld(text, "custom.json"));
+  EXPECT_NE(text.find("\"mass\": 4"), std::string::npos) << text;
+  EXPECT_EQ(text.find("\"wheel_base\""), std::string::npos) << "a default was written:\n" << text;
+
+  const World plain = LoadWorld(std::string(IRSLAM_SOURCE_DIR) + "/worlds/rectangle.json");
+  EXPECT_EQ(WorldToJson(plain).find("\"robot\""), std::string::npos)
+      << "the default robot is implied, not written";
 }
 
 }  // namespace
