@@ -84,7 +84,8 @@ TEST(WorldLoaderTest, HasAtLeastTwentyInvalidFixtures) {
 
 TEST(WorldLoaderTest, EveryShippedWorldValidates) {
   int count = 0;
-  for (const auto& entry : fs::directory_iterator(kSourceDir / "worlds")) {
+  // worlds/*.json and the imported apartments under worlds/apartments/.
+  for (const auto& entry : fs::recursive_directory_iterator(kSourceDir / "worlds")) {
     if (entry.path().extension() != ".json") continue;
     ++count;
     EXPECT_NO_THROW(LoadWorld(entry.path().string())) << entry.path();
