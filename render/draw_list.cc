@@ -29,6 +29,43 @@ Vec2 Normalized(Vec2 v) {
 // Turns sharper than this (cosine of half the turn below 0.5, i.e. a turn over 120°) get
 // butt ends and a round join instead of a mitre: a mitre would spike out to hw / cos.
 constexpr double kMinMitreCos = 0.5;
+constexpr double kSimplifyTolerancePx = 0.25;
+
+// Douglas–Peucker: drops points whose removal moves the line by less than `tolerance_px`
+// (a quarter pixel is invisible under 4× MSAA). Long straight stretches of a trajectory
+// collapse to their end points, which keeps a 10-minute path cheap to draw.
+std::vector<Vec2> Simplify(const std::vector<Vec2>& p, double tolerance_px) {
+  const std::size_t n = p.size();
+  if (n < 3) return p;
+  std::vector<bool> keep(n, false);
+  keep[0] = keep[n - 1] = true;
+  std::vector<std::pair<std::size_t, std::size_t>> stack = {{0, n - 1}};
+  while (!stack.empty()) {
+    const auto [i, j] = stack.back();
+    stack.pop_back();
+    const Vec2 a = p[i], d = p[j] - p[i];
+    const double len = Norm(d);
+    double worst = -1.0;
+    std::size_t worst_k = i;
+    for (std::size_t k = i + 1; k < j; ++k) {
+      const double dist = len > 0.0 ? std::abs(Cross(d, p[k] - a)) / len : Distance(p[k], a);
+      if (dist > worst) {
+        worst = dist;
+        worst_k = k;
+      }
+    }
+    if (worst > tolerance_px) {
+      keep[worst_k] = true;
+      stack.push_back({i, worst_k});
+      stack.push_back({worst_k, j});
+    }
+  }
+  std::vector<Vec2> out;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (keep[k]) out.push_back(p[k]);
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -121,6 +158,7 @@ void DrawList::Polyline(const std::vector<Vec2>& points, double width_px, Rgba c
   if (closed && p.size() > 2 && Distance(p.front(), p.back()) < std::max(min_step_px, 1e-9)) {
     p.pop_back();
   }
+  if (!closed) p = Simplify(p, kSimplifyTolerancePx);
   const int n = static_cast<int>(p.size());
   if (n < 2) return;
   const int segments = closed ? n : n - 1;
