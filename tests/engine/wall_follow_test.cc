@@ -1,4 +1,5 @@
-// Right-hand wall following for 10 simulated minutes in every shipped world: the robot
+// Right-hand wall following for 10 simulated minutes in every shipped world (worlds/**.json,
+// the imported apartments included): the robot
 // never leaves the free space or enters solid geometry, never stays stuck, and in the
 // rectangle room its beams touch every wall.
 #include <gtest/gtest.h>
@@ -42,7 +43,7 @@ bool InsideRing(const std::vector<Vec2>& ring, Vec2 p) {
 
 std::vector<std::string> ShippedWorlds() {
   std::vector<std::string> paths;
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(IRSLAM_SOURCE_DIR) + "/worlds")) {
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(std::string(IRSLAM_SOURCE_DIR) + "/worlds")) {
     if (entry.path().extension() == ".json") paths.push_back(entry.path().string());
   }
   std::sort(paths.begin(), paths.end());
