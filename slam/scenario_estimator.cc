@@ -98,6 +98,19 @@ double TrackResidualChi2(const EkfSlam& f, const WallTrack& t, const Eigen::Vect
   return chi2;
 }
 
+// True when every sample's beam meets `wall` at a valid incidence from its free side.
+bool BeamsSeeWall(const EkfSlam& f, const WallTrack& t, const Eigen::Vector2d& wall,
+                  const ScenarioOptions& o) {
+  for (const PendingWall::Sample& s : t.pending.samples) {
+    const StateBlock* clone = f.Find(s.clone_id);
+    const Eigen::Vector3d pose = f.mean().segment<3>(clone->offset);
+    if (!PredictWallRange(pose, wall, f.robot().sensors[s.sensor], o.max_incidence_rad).valid) {
+      return false;
+    }
+  }
+  return true;
+}
+
 // True when `wall` (extent [lo, hi] along it) lies on a line the map already has.
 bool DuplicatesMappedLine(const EkfSlam& f, const WallCandidate& candidate,
                           const ScenarioOptions& o) {
@@ -500,6 +513,13 @@ void ScenarioEstimator::MaintainTracks(ScenarioBranch& branch) {
     const int dof = static_cast<int>(p.samples.size()) - 2;
     const double chi2 = TrackResidualChi2(f, *it, candidate->wall);
     if (chi2 > ChiSquareQuantile(o.track_residual_p, dof)) {
+      p.samples.erase(p.samples.begin());
+      ++it;
+      continue;
+    }
+    // Every beam of the track must see the fitted wall at a valid incidence: points of one
+    // beam scattered by range noise lie along the beam and fit a line no beam could hit.
+    if (!BeamsSeeWall(f, *it, candidate->wall, o)) {
       p.samples.erase(p.samples.begin());
       ++it;
       continue;
