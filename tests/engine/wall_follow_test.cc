@@ -1,7 +1,6 @@
 // Right-hand wall following for 10 simulated minutes in every shipped world (worlds/**.json,
-// the imported apartments included): the robot
-// never leaves the free space or enters solid geometry, never stays stuck, and in the
-// rectangle room its beams touch every wall.
+// the imported apartments included): the robot never leaves the free space or enters solid
+// geometry, never stays stuck, and in the rectangle room its beams touch every wall.
 #include <gtest/gtest.h>
 
 #include <algorithm>
