@@ -148,7 +148,9 @@ void SnapEndpoints(std::vector<Seg>& walls, double tol) {
       }
     }
   }
-  // Endpoint to segment interior.
+  // Loose endpoint to a crossing wall: moved along its own direction to the crossing, so
+  // that the wall keeps its direction (a parallel neighbour is never snapped to — that
+  // would tilt the wall; the per-axis snapping already merged small parallel offsets).
   for (int k = 0; k < 2 * n; ++k) {
     Vec2& p = end_ref(k);
     bool shared = false;
@@ -156,10 +158,16 @@ void SnapEndpoints(std::vector<Seg>& walls, double tol) {
       shared = j / 2 != k / 2 && end_ref(j) == p;
     }
     if (shared) continue;
+    const Seg& own = walls[k / 2];
+    const Vec2 other = k % 2 == 0 ? own.b : own.a;
+    const Vec2 d1 = p - other;
+    if (Norm(d1) <= 0.0) continue;
     int best = -1;
     double best_d = loose_tol;
     for (int w = 0; w < n; ++w) {
       if (w == k / 2) continue;
+      const Vec2 d2 = walls[w].b - walls[w].a;
+      if (std::abs(Cross(d1, d2)) < 0.17 * Norm(d1) * Norm(d2)) continue;  // within 10°
       const double d = PointSegmentDistance(p, walls[w].a, walls[w].b);
       if (d <= best_d && d > 0.0) {
         best_d = d;
@@ -167,22 +175,18 @@ void SnapEndpoints(std::vector<Seg>& walls, double tol) {
       }
     }
     if (best < 0) continue;
-    const Seg& own = walls[k / 2];
-    const Vec2 other = k % 2 == 0 ? own.b : own.a;
-    const Vec2 d1 = p - other;
     const Vec2 d2 = walls[best].b - walls[best].a;
-    const double denom = Cross(d1, d2);
-    Vec2 target;
-    double t_proj = 0.0;
-    PointSegmentDistance(p, walls[best].a, walls[best].b, &t_proj);
-    target = walls[best].a + t_proj * d2;
-    if (std::abs(denom) > 1e-9 * Norm(d1) * Norm(d2)) {
-      // Intersection of the own line (other + s·d1) with the other wall's line.
-      const double s = Cross(walls[best].a - other, d2) / denom;
-      const Vec2 x = other + s * d1;
-      if (Distance(x, p) <= 2.0 * loose_tol) target = x;
+    // Intersection of the own line (other + s·d1) with the other wall's line.
+    const double s = Cross(walls[best].a - other, d2) / Cross(d1, d2);
+    const Vec2 x = other + s * d1;
+    Seg& w = walls[best];
+    const double t_on = Dot(x - w.a, d2) / Dot(d2, d2);  // where the crossing lies on w
+    if (Distance(x, p) > 1e-9) {
+      if (Distance(x, p) <= 2.0 * loose_tol) p = x;
+    } else if (t_on < 0.0 || t_on > 1.0) {
+      // p already lies on the other wall's line, just beyond its end: extend that wall.
+      (Distance(w.a, p) < Distance(w.b, p) ? w.a : w.b) = p;
     }
-    p = target;
   }
 }
 

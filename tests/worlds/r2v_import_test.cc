@@ -209,6 +209,27 @@ TEST(R2vImportTest, FixturesBecomeBoxObstacles) {
   EXPECT_EQ(corners, expected);
 }
 
+TEST(R2vImportTest, ClosesGapWhereWallStopsShortOfAnother) {
+  // The partition stops 5 px (≤ 2·snap_px) below the top wall: a drawing slip. At 40 px/m the
+  // 0.10 m boxes would leave a 1 px leak; the loose end is moved onto the top wall instead.
+  const std::string plan = Line(60, 60, 100, 100, "bedroom") + Line(300, 150, 340, 190, "kitchen") +
+                           Line(0, 0, 400, 0, "wall") + Line(400, 0, 400, 300, "wall") +
+                           Line(400, 300, 0, 300, "wall") + Line(0, 300, 0, 0, "wall") +
+                           Line(240, 5, 240, 300, "wall");
+  R2vImportOptions options;
+  options.px_per_m = 40.0;
+  R2vImportReport report;
+  const World world = ImportR2vPlan(ParseR2vPlan(plan, "gap.txt"), options, &report);
+  EXPECT_EQ(report.rooms, 2);
+  bool reaches_top = false;
+  for (const WallDef& w : world.walls) {
+    for (Vec2 p : w.points) reaches_top = reaches_top || Near(p, {6.0, 7.5});
+  }
+  EXPECT_TRUE(reaches_top);  // x = 240 / 40, y = (300 − 0) / 40
+  const TrueMap map = ComputeTrueMap(world);
+  EXPECT_FALSE(InRing(OuterLoop(map), {8.0, 3.75}));
+}
+
 TEST(R2vImportTest, NudgesThicknessWhenDoubleWallWouldTouchExactly) {
   // Two partitions 10 px = 0.10 m apart: 0.10 m thick boxes would touch along a line.
   const std::string plan = HandPlan() + Line(0, 150, 240, 150, "wall") +
