@@ -75,7 +75,7 @@ std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int
     const double offset_m = WallSignedDistance(wall, p);
     const double min_offset_m =
         std::max(o.corner_min_offset_m, o.corner_min_offset_sigmas * model.noise_rel * range_m);
-    if (std::abs(offset_m) < min_offset_m) continue;
+    if (std::abs(offset_m) < min_offset_m || std::abs(offset_m) > o.corner_max_offset_m) continue;
     const double s_c = Dot(UnitVector(wall(1)), p);
     // The corner ends W where W's direction leads (W comes in) when the robot heads along W.
     const bool at_max_end = std::cos(pose(2) - wall(1)) > 0.0;
@@ -101,6 +101,7 @@ std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int
     const Vec2 rel = ray.origin - Vec2{init.corner(0), init.corner(1)};
     const double a = Dot(UnitVector(init.corner(2)), rel);
     const double bq = Dot(Perp(UnitVector(init.corner(2))), rel);
+    if (Norm(rel) > o.corner_max_distance_m) continue;
     const bool inside = a > 0.0 && bq > 0.0;
     if (inside != concave) continue;
     out.push_back(c);

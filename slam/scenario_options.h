@@ -53,6 +53,8 @@ struct ScenarioOptions {
   // early; convex — the side beam loses W and finds the wall turning away).
   double corner_min_offset_m{0.04};  // |n·p − r_w| of the hit point p: clearly off W, and
   double corner_min_offset_sigmas{2.0};  // at least this many range σ (σ = noise_rel · z)
+  double corner_max_offset_m{0.80};  // ... and within a beam's reach of W (max range)
+  double corner_max_distance_m{1.00};  // the corner point this close to the sensor
   double corner_inside_m{0.10};      // corner point may lie this far inside W's extent end
   double corner_ahead_m{0.80};       // ... and up to this far beyond it, at the end of W the
                                      // robot heads to (a corner behind it was passed, not found)
