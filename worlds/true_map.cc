@@ -23,10 +23,10 @@ using BPolygon = bg::model::polygon<BPoint, /*ClockWise=*/false, /*Closed=*/true
 using BMulti = bg::model::multi_polygon<BPolygon>;
 using BRing = BPolygon::ring_type;
 
-// Output coordinates are rounded to this grid (1 nm) to remove floating-point noise of the
+// Output coordinates are rounded to a 1 nm grid to remove floating-point noise of the
 // union; vertices closer than kMergeDistance and vertices deviating less than it from the
 // line through their neighbours are merged, so no sliver edges reach the map.
-constexpr double kSnapGrid_m = 1e-9;
+constexpr double kSnapPerMetre = 1e9;  // 1 nm grid; k / 1e9 is the double nearest k nm
 constexpr double kMergeDistance_m = 1e-6;
 // 32 sides: the polygon's edge midpoints sit at cos(π/32) = 99.5 % of the radius.
 constexpr int kCircleSides = 32;
@@ -39,7 +39,7 @@ std::string FileOf(const World& world) {
 }
 
 BPoint ToB(Vec2 p) { return {p.x, p.y}; }
-double Snap(double v) { return std::round(v / kSnapGrid_m) * kSnapGrid_m + 0.0; }
+double Snap(double v) { return std::round(v * kSnapPerMetre) / kSnapPerMetre + 0.0; }
 Vec2 FromB(const BPoint& p) { return {Snap(p.x()), Snap(p.y())}; }
 
 BPolygon MakePolygon(const std::vector<Vec2>& points) {
