@@ -364,5 +364,27 @@ TEST(TrueMapTest, ShippedWorldsLeaveHalfAMetreForAWallFollowingRobot) {
   }
 }
 
+TEST(TrueMapTest, CornerSegmentsRunAlongTheIncidentWalls) {
+  // SPEC §5.2: segment A leaves c along u(φ_c), segment B along u(φ_c + π/2). Concave: A is
+  // the outgoing wall, B the incoming one walked backwards; convex: A is the incoming wall
+  // walked backwards, B the outgoing one.
+  for (const char* name : {"rectangle", "l_room", "furniture_room", "two_rooms", "wet_patch"}) {
+    SCOPED_TRACE(name);
+    const TrueMap map = ComputeTrueMap(Shipped(name));
+    for (const TrueCorner& c : map.corners) {
+      if (!c.right_angle) continue;
+      const TrueWall& in = map.walls[c.wall_in];
+      const TrueWall& out = map.walls[c.wall_out];
+      const Vec2 far_a = c.concave ? out.b : in.a;
+      const Vec2 far_b = c.concave ? in.a : out.b;
+      const Vec2 ua = UnitVector(c.phi_c_rad), ub = UnitVector(c.phi_c_rad + kHalfPi);
+      EXPECT_NEAR(Cross(ua, far_a - c.p), 0.0, 1e-6) << "corner " << c.index;
+      EXPECT_GT(Dot(ua, far_a - c.p), 0.0) << "corner " << c.index;
+      EXPECT_NEAR(Cross(ub, far_b - c.p), 0.0, 1e-6) << "corner " << c.index;
+      EXPECT_GT(Dot(ub, far_b - c.p), 0.0) << "corner " << c.index;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace irslam::worlds
