@@ -7,21 +7,31 @@
 //
 // Import, in order:
 //   1. pixels → snapped pixels: x and y coordinates within `snap_px` of each other are merged
-//      (most frequent wall value wins), then wall endpoints within `snap_px` of another wall
-//      are moved onto it (closes small gaps, trims small overshoots at L/T junctions);
+//      (most frequent wall value wins); wall endpoints within `snap_px` of another wall's
+//      endpoint join it; a loose end (meeting nothing) within 2·snap_px of a crossing wall is
+//      moved along its own direction onto it (closes small gaps and overshoots at L/T
+//      junctions without tilting walls);
 //   2. pixels → metres: x_m = (x − x_min) / s, y_m = (y_max − y) / s with s = px_per_m and
 //      the walls' bounding box, so y points up and the plan's lower-left corner is (0, 0);
 //   3. collinear overlapping or touching wall pieces are merged into one straight wall;
 //   4. rooms are the faces of the thick-wall union (its holes); the unbounded face is the
 //      outside; a face holding a `balcony` label is a balcony;
-//   5. a door whose two sides are both rooms is cut out of its wall; a door with the outside
-//      or a balcony on one side (window, entrance, balcony door) stays closed, so the unit
-//      outline is closed and balconies stay out of reach;
-//   6. optionally, fixture icons become box obstacles;
-//   7. the start pose is the free point farthest from solid in the largest non-balcony room,
-//      with at least robot radius + margin of clearance;
-//   8. coordinates are rounded to millimetres so the JSON is readable, and the result is
-//      checked with ComputeTrueMap.
+//   5. a door whose two sides are both rooms is cut out of its wall (and out of a parallel
+//      wall closer than one thickness: a thick wall drawn as two lines); a door with the
+//      outside or a balcony on one side (window, entrance, balcony door) stays closed, so
+//      the unit outline is closed and balconies stay out of reach;
+//   6. remnants of a cut that would stick out of a crossing wall by < 5 cm are dropped, and
+//      loose ends overshooting a junction by < half a thickness + 5 cm are pulled back to it
+//      (so cuts and small overshoots leave no stub shorter than the sensors resolve);
+//   7. pieces meeting two at a time are chained into polylines (mitred joints), other L
+//      junctions are squared by extending the ends by half a thickness;
+//   8. optionally, fixture icons become box obstacles;
+//   9. the start pose is the free point farthest from solid in the largest non-balcony room,
+//      with at least robot radius + margin of clearance, heading 0;
+//  10. coordinates are rounded to millimetres so the JSON is readable; if two wall boxes
+//      would then touch exactly (parallel walls one thickness apart: Boost.Geometry's union
+//      is fragile there), the thickness is raised by 1 mm steps (≤ 5 mm, reported); the
+//      result is checked with ComputeTrueMap.
 // A plan the importer cannot make sense of is refused with a WorldError saying why.
 #pragma once
 

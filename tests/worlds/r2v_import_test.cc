@@ -180,6 +180,29 @@ TEST(R2vImportTest, ExteriorDoorToBalconyStaysClosed) {
   for (const TrueWall& w : map.walls) EXPECT_LE(std::max(w.a.x, w.b.x), 2.95 + 1e-9);
 }
 
+TEST(R2vImportTest, DoorWithWallMeetingItsMiddleJoinsBothRoomsBehindIt) {
+  // The opening on x = 200 px spans y 100…200; on its left a wall meets its middle (y = 150),
+  // so the left side holds two rooms. Both connect to the right room.
+  const std::string plan =
+      Line(50, 50, 90, 90, "bedroom") + Line(50, 200, 90, 240, "closet") +
+      Line(250, 100, 350, 200, "living_room") + Line(200, 100, 200, 200, "door") +
+      Line(0, 0, 400, 0, "wall") + Line(400, 0, 400, 300, "wall") +
+      Line(400, 300, 0, 300, "wall") + Line(0, 300, 0, 0, "wall") +
+      Line(200, 0, 200, 300, "wall") + Line(0, 150, 200, 150, "wall");
+  R2vImportOptions options;
+  options.px_per_m = 100.0;
+  R2vImportReport report;
+  const World world = ImportR2vPlan(ParseR2vPlan(plan, "tee.txt"), options, &report);
+  EXPECT_EQ(report.rooms, 3);
+  EXPECT_EQ(report.doors_cut, 1);
+  EXPECT_EQ(report.doors_exterior, 0);
+  const TrueMap map = ComputeTrueMap(world);
+  const std::vector<Vec2> outer = OuterLoop(map);
+  EXPECT_TRUE(InRing(outer, {1.0, 0.75}));  // px y 150…300 → m y 0…1.5
+  EXPECT_TRUE(InRing(outer, {1.0, 2.25}));
+  EXPECT_TRUE(InRing(outer, {3.0, 1.5}));
+}
+
 TEST(R2vImportTest, KeepClosedCutsNoDoor) {
   R2vImportOptions options;
   options.px_per_m = 100.0;
