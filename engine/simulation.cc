@@ -86,6 +86,7 @@ class Box2dRayCaster : public RayCaster {
 WheelDef MakeWheelDef(const worlds::RobotDef& robot, double radius_error) {
   WheelDef w;
   w.radius_m = robot.wheel_radius_m * (1.0 + radius_error);
+  w.nominal_radius_m = robot.wheel_radius_m;
   w.inertia_kg_m2 = robot.wheel_inertia_kg_m2;
   w.torque_limit_n_m = robot.motor_torque_limit_n_m;
   w.encoder_counts_per_rev = robot.encoder_counts_per_rev;
@@ -120,8 +121,8 @@ struct Simulation::Impl {
         def(d),
         true_map(worlds::ComputeTrueMap(world)),
         b2world(b2Vec2(0.0f, 0.0f)),
-        left(MakeWheelDef(world.robot, d.wheel_radius_error)),
-        right(MakeWheelDef(world.robot, d.wheel_radius_error)),
+        left(MakeWheelDef(world.robot, d.wheel_radius_error_left)),
+        right(MakeWheelDef(world.robot, d.wheel_radius_error_right)),
         noise(d.seed, "ir_noise"),
         dropout(d.seed, "ir_dropout") {
     const worlds::RobotDef& robot = world.robot;
@@ -129,6 +130,9 @@ struct Simulation::Impl {
         !(robot.wheel_radius_m > 0.0) || !(robot.wheel_inertia_kg_m2 > 0.0) ||
         !(robot.caster_weight_fraction >= 0.0 && robot.caster_weight_fraction < 1.0)) {
       throw std::invalid_argument("simulation: robot: sizes, mass and inertia must be positive");
+    }
+    if (!(def.wheel_radius_error_left > -1.0) || !(def.wheel_radius_error_right > -1.0)) {
+      throw std::invalid_argument("simulation: wheel_radius_error: expected a value above -1");
     }
     steps_per_frame = WholeRatio(def.physics_rate_hz, robot.encoder_rate_hz,
                                  "physics_rate_hz / robot.encoder_rate_hz");

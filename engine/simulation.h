@@ -30,7 +30,11 @@ struct SimulationDef {
   double physics_rate_hz{200.0};      // Box2D step rate; a multiple of the encoder rate
   std::uint64_t seed{1};              // run seed: every random stream derives from it
   std::optional<Pose2> start;         // robot start pose; unset ⇒ World::start
-  double wheel_radius_error{0.0};     // true wheel radius = r·(1 + error) (odometry bias)
+  // True wheel radius = r·(1 + error), per wheel; the motor drivers and the odometry
+  // assume r. A systematic odometry error (UMBmark's E_d); 0 by default: slip is the
+  // error source of SPEC §4.
+  double wheel_radius_error_left{0.0};
+  double wheel_radius_error_right{0.0};
   double caster_rolling_coefficient{0.01};  // caster rolling resistance, F = c·N_caster
   double wall_friction{0.3};          // Box2D friction between the body and solid geometry
   int velocity_iterations{8};

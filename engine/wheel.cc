@@ -9,7 +9,7 @@
 namespace irslam::engine {
 
 Wheel::Wheel(const WheelDef& def) : def_(def) {
-  assert(def_.radius_m > 0.0 && def_.inertia_kg_m2 > 0.0);
+  assert(def_.radius_m > 0.0 && def_.nominal_radius_m > 0.0 && def_.inertia_kg_m2 > 0.0);
 }
 
 void Wheel::Stop() {
@@ -26,7 +26,7 @@ WheelForce Wheel::Step(double command_m_s, const WheelContact& contact, double d
   // Setpoint ramp.
   const double max_change = def_.max_surface_accel_m_s2 * dt_s;
   reference_m_s_ += std::clamp(command_m_s - reference_m_s_, -max_change, max_change);
-  const double omega_ref = reference_m_s_ / r;
+  const double omega_ref = reference_m_s_ / def_.nominal_radius_m;
 
   const double a = dt_s / def_.inertia_kg_m2;     // Δω per N·m
   const double c = dt_s / contact.mass_long_kg;   // Δv per N

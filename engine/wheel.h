@@ -12,9 +12,11 @@
 //
 // with (F_long, F_lat) kept inside the friction circle |F| ≤ μ·N. This is the infinitely
 // stiff limit of a linear slip law, clamped to what brings slip to zero (a finite stiffness
-// at dt = 5 ms oscillates). ω_ref follows the commanded surface speed through a ramp of at
-// most `max_surface_accel_m_s2`, as a motor driver's setpoint ramp does: above μ·g (wet
-// floor) the wheel spins, below it (dry floor) it grips.
+// at dt = 5 ms oscillates). ω_ref = v_ref / r_nominal follows the commanded surface speed
+// through a ramp of at most `max_surface_accel_m_s2`, as a motor driver's setpoint ramp
+// does: above μ·g (wet floor) the wheel spins, below it (dry floor) it grips. The driver
+// works in wheel rotation, so a wheel whose true radius differs from the nominal one rolls
+// at (r/r_nominal)·v_ref: the classic systematic odometry error.
 //
 // The encoder counts the wheel's own rotation: C counts per revolution, with a fractional
 // accumulator so no count is ever lost.
@@ -26,6 +28,7 @@ namespace irslam::engine {
 
 struct WheelDef {
   double radius_m{0.036};                // r: the radius the wheel really rolls on
+  double nominal_radius_m{0.036};        // r the speed controller assumes (≠ r: odometry bias)
   double inertia_kg_m2{4.0e-5};          // J: wheel + gearbox reflected inertia
   double torque_limit_n_m{0.6};          // motor torque limit at the wheel shaft
   double kp_n_m_s_rad{0.1};              // speed controller P gain (τ per rad/s of error)

@@ -70,6 +70,25 @@ TEST(KinematicsTest, TurnInPlaceRotatesAboutTheCentre) {
   ExpectArc(-0.1, 0.1, 3.0);  // ω = 0.2 / 0.235 = 0.851 rad/s, no translation
 }
 
+TEST(KinematicsTest, LargerLeftWheelVeersRightWhileTheEncodersAgree) {
+  // Both drivers hold the same rotation rate ω = v/r; the left wheel rolls 1 % faster, so
+  // the robot turns at (v − 1.01·v)/b while the encoders count equal rotation.
+  SimulationDef def;
+  def.wheel_radius_error_left = 0.01;
+  Simulation sim(testing::BoxRoom(10.0, 10.0, 1.0), def);
+  Hold(sim, {0.2, 0.2}, 1.0);
+  const double heading0 = sim.truth().pose.theta_rad;
+  long ticks_left = 0, ticks_right = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const SensorFrame f = sim.Step({0.2, 0.2});
+    ticks_left += f.ticks_left;
+    ticks_right += f.ticks_right;
+  }
+  const double expected = (0.2 - 0.2 * 1.01) / sim.world().robot.wheel_base_m * 10.0;
+  EXPECT_NEAR(WrapAngle(sim.truth().pose.theta_rad - heading0), expected, 0.05 * std::abs(expected));
+  EXPECT_NEAR(ticks_left, ticks_right, 2);
+}
+
 TEST(KinematicsTest, EncodersCountTheWheelRotationWithoutLosingCounts) {
   Simulation sim(testing::BoxRoom(10.0, 10.0, 1.0), SimulationDef{});
   const auto& robot = sim.world().robot;
