@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
@@ -746,6 +747,10 @@ World ParseWorld(const std::string& json_text, const std::string& source_name) {
 }
 
 World LoadWorld(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw WorldError(path + ": expected a world file, got a directory");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw WorldError(path + ": cannot open the world file");
   std::ostringstream text;

@@ -218,9 +218,11 @@ TEST(WorldLoaderTest, AppendsLineAndColumnOfTheOffendingValue) {
             "(line 5, column 18)");
 }
 
-TEST(WorldLoaderTest, ReportsAMissingFile) {
+TEST(WorldLoaderTest, ReportsAMissingFileAndADirectory) {
   const std::string message = ErrorOf("/nonexistent/world.json");
   EXPECT_NE(message.find("/nonexistent/world.json: cannot open"), std::string::npos) << message;
+  const std::string dir = (kSourceDir / "worlds").string();
+  EXPECT_EQ(ErrorOf(dir), dir + ": expected a world file, got a directory");
 }
 
 void ExpectSameWorld(const World& a, const World& b) {
