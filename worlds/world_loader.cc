@@ -101,7 +101,6 @@ class TrackingSax : public nlohmann::json_sax<Json> {
   }
   bool end_object() override {
     stack_.pop_back();
-    EndValue();
     return dom_.end_object();
   }
   bool start_array(std::size_t n) override {
@@ -111,7 +110,6 @@ class TrackingSax : public nlohmann::json_sax<Json> {
   }
   bool end_array() override {
     stack_.pop_back();
-    EndValue();
     return dom_.end_array();
   }
   bool parse_error(std::size_t position, const std::string& last_token,
@@ -146,7 +144,6 @@ class TrackingSax : public nlohmann::json_sax<Json> {
   void BeginValue() {
     if (!stack_.empty() && !stack_.back().object) ++stack_.back().index;
   }
-  void EndValue() {}
   bool Value(bool ok) {
     BeginValue();
     return ok;
@@ -160,6 +157,7 @@ class TrackingSax : public nlohmann::json_sax<Json> {
     return path.empty() ? "/" : path;
   }
 
+  // nlohmann's own DOM builder (what json::parse uses), so the tree is the same as parse's.
   nlohmann::detail::json_sax_dom_parser<Json> dom_;
   std::vector<Level> stack_;
   std::size_t error_position_{0};
