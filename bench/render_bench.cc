@@ -5,10 +5,12 @@
 //
 // Each iteration draws the next of 60 frames of the demo scene (robot, beams, paths and
 // estimates move; the world stays), as a video would. "NoReuse" redraws the world in every
-// frame (the first frame of a run, or a moving camera). llvmpipe uses LP_NUM_THREADS
+// frame (the first frame of a run, or a moving camera). process_cpu_ms_per_frame counts
+// the CPU time of all threads. llvmpipe uses LP_NUM_THREADS
 // rasteriser threads (default: one per core); wall-clock time is measured.
 #include <benchmark/benchmark.h>
 
+#include <ctime>
 #include <vector>
 
 #include "render/demo_scene.h"
@@ -20,6 +22,14 @@
 
 namespace irslam::render {
 namespace {
+
+// CPU time of the whole process (all llvmpipe threads), ms: what a frame costs when the
+// cores are shared with other work.
+double ProcessCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
 
 const std::vector<Scene>& Frames() {
   static const std::vector<Scene> frames = [] {
@@ -36,12 +46,15 @@ void RenderFrames(benchmark::State& state, bool reuse_background, bool encode_pn
   Renderer renderer(options);
   Image image;
   std::size_t k = 0, png_bytes = 0;
+  renderer.Render(Frames()[0], &image);  // first frame: shader compilation, background
+  const double cpu0 = ProcessCpuMs();
   for (auto _ : state) {
     renderer.Render(Frames()[k++ % Frames().size()], &image);
     if (encode_png) png_bytes += EncodePng(image).size();
     benchmark::DoNotOptimize(image.rgb.data());
   }
   state.SetItemsProcessed(state.iterations());  // items/s = frames/s
+  state.counters["process_cpu_ms_per_frame"] = (ProcessCpuMs() - cpu0) / state.iterations();
   if (encode_png) state.counters["png_kB"] = png_bytes / 1000.0 / state.iterations();
 }
 

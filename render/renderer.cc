@@ -3,6 +3,9 @@
 #include <GL/osmesa.h>
 #include <GL/glcorearb.h>
 
+#include <algorithm>
+#include <cmath>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -128,6 +131,10 @@ struct Renderer::Impl {
   DrawList background, foreground;
   DrawList cached_background;     // what background_fbo holds
   bool background_valid = false;
+  // resolve_fbo holds the resolve of msaa_fbo everywhere, and msaa_fbo differs from the
+  // background only inside last_foreground.
+  bool in_sync = false;
+  ClipRect last_foreground;
 
   void MakeCurrent() {
     if (!OSMesaMakeCurrent(context, dummy_buffer.data(), GL_UNSIGNED_BYTE, 1, 1)) {
@@ -303,15 +310,40 @@ struct Renderer::Impl {
     if (scissor) gl.Disable(GL_SCISSOR_TEST);
   }
 
-  void Blit(GLuint from, GLuint to) {
-    const int w = options.width_px, h = options.height_px;
+  void Blit(GLuint from, GLuint to, const ClipRect& r) {
+    if (r.x1 <= r.x0 || r.y1 <= r.y0) return;
     gl.BindFramebuffer(GL_READ_FRAMEBUFFER, from);
     gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
-    gl.BlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    gl.BlitFramebuffer(r.x0, r.y0, r.x1, r.y1, r.x0, r.y0, r.x1, r.y1, GL_COLOR_BUFFER_BIT,
+                       GL_NEAREST);
+  }
+
+  // The pixels a list can touch: its vertices' bounding box grown by 2 px (a sample's
+  // footprint and float rounding), clamped to the picture.
+  ClipRect Footprint(const DrawList& list) const {
+    const std::vector<Vertex>& v = list.vertices();
+    if (v.empty()) return {};
+    float x0 = v[0].x, x1 = v[0].x, y0 = v[0].y, y1 = v[0].y;
+    for (const Vertex& q : v) {
+      x0 = std::min(x0, q.x); x1 = std::max(x1, q.x);
+      y0 = std::min(y0, q.y); y1 = std::max(y1, q.y);
+    }
+    const int w = options.width_px, h = options.height_px;
+    return {std::clamp(static_cast<int>(std::floor(x0)) - 2, 0, w),
+            std::clamp(static_cast<int>(std::floor(y0)) - 2, 0, h),
+            std::clamp(static_cast<int>(std::ceil(x1)) + 2, 0, w),
+            std::clamp(static_cast<int>(std::ceil(y1)) + 2, 0, h)};
+  }
+
+  static ClipRect Union(const ClipRect& a, const ClipRect& b) {
+    if (a.x1 <= a.x0 || a.y1 <= a.y0) return b;
+    if (b.x1 <= b.x0 || b.y1 <= b.y0) return a;
+    return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
   }
 
   void Draw(const Scene& scene, Image* image) {
     const int w = options.width_px, h = options.height_px;
+    const ClipRect whole{0, 0, w, h};
     const Layout layout = ComputeLayout(scene, w, h);
     PaintScene(scene, layout, &background, &foreground);
 
@@ -338,12 +370,22 @@ struct Renderer::Impl {
       gl.Clear(GL_STENCIL_BUFFER_BIT);
     }
     stencil_clean = false;
+    const bool was_in_sync = in_sync;
+    in_sync = false;
 
     // The background of consecutive frames is usually the same (the world does not move):
     // its multisampled pixels are kept and copied sample for sample, which gives exactly the
-    // pixels drawing it again would.
+    // pixels drawing it again would. Only where the last frame's foreground drew must it be
+    // restored, and only there and where this frame's foreground draws can the resolved
+    // picture change.
+    std::optional<ClipRect> changed;  // unset: everything
     if (options.reuse_background && background_valid && background.SameAs(cached_background)) {
-      Blit(background_fbo, msaa_fbo);
+      if (was_in_sync) {
+        Blit(background_fbo, msaa_fbo, last_foreground);
+        changed = last_foreground;
+      } else {
+        Blit(background_fbo, msaa_fbo, whole);
+      }
       gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
     } else {
       background_valid = false;
@@ -352,15 +394,17 @@ struct Renderer::Impl {
       gl.Clear(GL_COLOR_BUFFER_BIT);
       Submit(background);
       if (options.reuse_background) {
-        Blit(msaa_fbo, background_fbo);
+        Blit(msaa_fbo, background_fbo, whole);
         gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
         std::swap(cached_background, background);
         background_valid = true;
       }
     }
     Submit(foreground);
+    last_foreground = Footprint(foreground);
+    if (changed) changed = Union(*changed, last_foreground);
 
-    Blit(msaa_fbo, resolve_fbo);  // resolves the samples
+    Blit(msaa_fbo, resolve_fbo, changed ? *changed : whole);  // resolves the samples
     gl.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo);
     gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
     gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -373,6 +417,7 @@ struct Renderer::Impl {
       throw RenderError("render: OpenGL error " + std::to_string(err) + " while drawing");
     }
     stencil_clean = true;
+    in_sync = options.reuse_background;
   }
 };
 

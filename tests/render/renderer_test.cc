@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "render/demo_scene.h"
 #include "render/palette.h"
@@ -198,6 +199,25 @@ TEST_F(RendererTest, SameSceneGivesByteIdenticalPixels) {
   EXPECT_TRUE(a.rgb == b.rgb) << "same renderer, second render differs";
   EXPECT_TRUE(a.rgb == c.rgb) << "a second renderer draws differently";
   EXPECT_TRUE(EncodePng(a) == EncodePng(c));
+}
+
+TEST(RendererReuseTest, ReusingTheBackgroundGivesTheSamePixelsAsDrawingEverything) {
+  RendererOptions fresh_options;
+  fresh_options.reuse_background = false;
+  Renderer reusing, fresh(fresh_options);
+  // A run's frames (the world stays, the robot moves), a different world in between, then
+  // the run again: every frame must equal a from-scratch render.
+  std::vector<Scene> frames;
+  for (double f : {0.2, 0.25, 0.3, 0.9}) frames.push_back(MakeDemoScene(f));
+  frames.push_back(KnownWorld());
+  frames.push_back(MakeDemoScene(0.5));
+  Scene zoomed = MakeDemoScene(0.5);
+  zoomed.bounds_min = {1.0, 1.0};
+  frames.push_back(zoomed);
+  frames.push_back(MakeDemoScene(0.55));
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    EXPECT_TRUE(reusing.Render(frames[k]).rgb == fresh.Render(frames[k]).rgb) << "frame " << k;
+  }
 }
 
 TEST_F(RendererTest, DifferentFramesDiffer) {
