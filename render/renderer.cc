@@ -4,6 +4,7 @@
 #include <GL/glcorearb.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -132,9 +133,9 @@ struct Renderer::Impl {
   DrawList cached_background;     // what background_fbo holds
   bool background_valid = false;
   // resolve_fbo holds the resolve of msaa_fbo everywhere, and msaa_fbo differs from the
-  // background only inside last_foreground.
+  // background only in the tiles of last_foreground.
   bool in_sync = false;
-  ClipRect last_foreground;
+  std::vector<std::uint8_t> last_foreground;  // tile mask
 
   void MakeCurrent() {
     if (!OSMesaMakeCurrent(context, dummy_buffer.data(), GL_UNSIGNED_BYTE, 1, 1)) {
@@ -318,27 +319,49 @@ struct Renderer::Impl {
                        GL_NEAREST);
   }
 
-  // The pixels a list can touch: its vertices' bounding box grown by 2 px (a sample's
-  // footprint and float rounding), clamped to the picture.
-  ClipRect Footprint(const DrawList& list) const {
+  // Dirty-region bookkeeping on a grid of kTile × kTile pixel tiles: which tiles a list's
+  // triangles can touch (each triangle's bounding box grown by 2 px for its samples'
+  // footprint and float rounding). Thin lines across the room touch few tiles.
+  static constexpr int kTile = 32;
+  int tiles_x() const { return (options.width_px + kTile - 1) / kTile; }
+  int tiles_y() const { return (options.height_px + kTile - 1) / kTile; }
+
+  std::vector<std::uint8_t> Footprint(const DrawList& list) const {
+    const int tx = tiles_x(), ty = tiles_y();
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(tx) * ty, 0);
     const std::vector<Vertex>& v = list.vertices();
-    if (v.empty()) return {};
-    float x0 = v[0].x, x1 = v[0].x, y0 = v[0].y, y1 = v[0].y;
-    for (const Vertex& q : v) {
-      x0 = std::min(x0, q.x); x1 = std::max(x1, q.x);
-      y0 = std::min(y0, q.y); y1 = std::max(y1, q.y);
+    for (std::size_t i = 0; i + 2 < v.size(); i += 3) {
+      const float x0 = std::min({v[i].x, v[i + 1].x, v[i + 2].x}) - 2.0f;
+      const float x1 = std::max({v[i].x, v[i + 1].x, v[i + 2].x}) + 2.0f;
+      const float y0 = std::min({v[i].y, v[i + 1].y, v[i + 2].y}) - 2.0f;
+      const float y1 = std::max({v[i].y, v[i + 1].y, v[i + 2].y}) + 2.0f;
+      const int a0 = std::clamp(static_cast<int>(std::floor(x0 / kTile)), 0, tx - 1);
+      const int a1 = std::clamp(static_cast<int>(std::floor(x1 / kTile)), 0, tx - 1);
+      const int b0 = std::clamp(static_cast<int>(std::floor(y0 / kTile)), 0, ty - 1);
+      const int b1 = std::clamp(static_cast<int>(std::floor(y1 / kTile)), 0, ty - 1);
+      if (x1 < 0 || y1 < 0 || x0 > options.width_px || y0 > options.height_px) continue;
+      for (int b = b0; b <= b1; ++b) {
+        std::fill(mask.begin() + b * tx + a0, mask.begin() + b * tx + a1 + 1, 1);
+      }
     }
-    const int w = options.width_px, h = options.height_px;
-    return {std::clamp(static_cast<int>(std::floor(x0)) - 2, 0, w),
-            std::clamp(static_cast<int>(std::floor(y0)) - 2, 0, h),
-            std::clamp(static_cast<int>(std::ceil(x1)) + 2, 0, w),
-            std::clamp(static_cast<int>(std::ceil(y1)) + 2, 0, h)};
+    return mask;
   }
 
-  static ClipRect Union(const ClipRect& a, const ClipRect& b) {
-    if (a.x1 <= a.x0 || a.y1 <= a.y0) return b;
-    if (b.x1 <= b.x0 || b.y1 <= b.y0) return a;
-    return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+  // Blits the marked tiles, one call per horizontal run of marked tiles.
+  void BlitTiles(GLuint from, GLuint to, const std::vector<std::uint8_t>& mask) {
+    const int tx = tiles_x(), ty = tiles_y(), w = options.width_px, h = options.height_px;
+    for (int b = 0; b < ty; ++b) {
+      for (int a = 0; a < tx;) {
+        if (!mask[b * tx + a]) {
+          ++a;
+          continue;
+        }
+        int end = a;
+        while (end < tx && mask[b * tx + end]) ++end;
+        Blit(from, to, {a * kTile, b * kTile, std::min(w, end * kTile), std::min(h, (b + 1) * kTile)});
+        a = end;
+      }
+    }
   }
 
   void Draw(const Scene& scene, Image* image) {
@@ -378,10 +401,10 @@ struct Renderer::Impl {
     // pixels drawing it again would. Only where the last frame's foreground drew must it be
     // restored, and only there and where this frame's foreground draws can the resolved
     // picture change.
-    std::optional<ClipRect> changed;  // unset: everything
+    std::optional<std::vector<std::uint8_t>> changed;  // tiles; unset: everything
     if (options.reuse_background && background_valid && background.SameAs(cached_background)) {
       if (was_in_sync) {
-        Blit(background_fbo, msaa_fbo, last_foreground);
+        BlitTiles(background_fbo, msaa_fbo, last_foreground);
         changed = last_foreground;
       } else {
         Blit(background_fbo, msaa_fbo, whole);
@@ -402,9 +425,13 @@ struct Renderer::Impl {
     }
     Submit(foreground);
     last_foreground = Footprint(foreground);
-    if (changed) changed = Union(*changed, last_foreground);
-
-    Blit(msaa_fbo, resolve_fbo, changed ? *changed : whole);  // resolves the samples
+    // Resolve the samples where this frame or the last drew a foreground.
+    if (changed) {
+      for (std::size_t i = 0; i < changed->size(); ++i) (*changed)[i] |= last_foreground[i];
+      BlitTiles(msaa_fbo, resolve_fbo, *changed);
+    } else {
+      Blit(msaa_fbo, resolve_fbo, whole);
+    }
     gl.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo);
     gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
     gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
