@@ -20,7 +20,7 @@ std::string Format(const char* fmt, double v) {
 }
 
 // What a legend swatch looks like.
-enum class Swatch { kFill, kLine, kDashed, kBeam, kDimBeam, kLGlyph, kEllipse, kDisc, kArrow };
+enum class Swatch { kFill, kLine, kDashed, kBeam, kDimBeam, kLGlyph, kDots, kEllipse, kDisc, kArrow };
 
 struct LegendEntry {
   Swatch swatch;
@@ -361,8 +361,11 @@ class Painter {
     if (!scene_.true_walls.empty()) e.push_back({Swatch::kLine, palette::kTrueWall, "true wall, ticks: free side"});
     bool tcc = false, tcx = false;
     for (const TrueCornerMark& c : scene_.true_corners) (c.concave ? tcc : tcx) = true;
+    bool oblique = false;
+    for (const TrueCornerMark& c : scene_.true_corners) oblique |= !c.right_angle;
     if (tcc) e.push_back({Swatch::kLGlyph, palette::kConcave, "concave corner"});
     if (tcx) e.push_back({Swatch::kLGlyph, palette::kConvex, "convex corner"});
+    if (oblique) e.push_back({Swatch::kDots, palette::kConcave, "corner, not 90 deg"});
     if (scene_.start_pose) e.push_back({Swatch::kArrow, palette::kText, "start pose"});
     if (scene_.true_path.size() > 1) e.push_back({Swatch::kLine, palette::kTruePath, "true path"});
     if (scene_.dead_reckoning_path.size() > 1)
@@ -414,6 +417,10 @@ class Painter {
         out_->Polyline({c + Vec2{h, 0.0}, c, c - Vec2{0.0, h}}, 2.5 * u_, e.color, false, 0.0);
         break;
       }
+      case Swatch::kDots:
+        out_->Disc(l + Vec2{0.3 * w, 0.0}, 3.5 * u_, palette::kConcave);
+        out_->Disc(l + Vec2{0.7 * w, 0.0}, 3.5 * u_, palette::kConvex);
+        break;
       case Swatch::kEllipse:
         out_->EllipseOutline(l + Vec2{0.5 * w, 0.0}, 0.45 * w, 0.35 * h, 0.0, 1.5 * u_, e.color);
         break;
