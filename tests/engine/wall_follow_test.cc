@@ -137,5 +137,27 @@ TEST(WallFollowTest, TouchesEveryWallOfTheRectangle) {
   EXPECT_EQ(r.walls_hit.size(), walls);
 }
 
+TEST(WallFollowTest, WheelsSlipOnlyOnTheWetPatchOrAgainstSolid) {
+  // SPEC §4: the encoders drift from the true motion exactly where a real robot's would —
+  // on the low-friction strip, or when the body is pushed by a contact — and nowhere else.
+  const worlds::World world = worlds::LoadWorld(std::string(IRSLAM_SOURCE_DIR) + "/worlds/wet_patch.json");
+  Simulation sim(world, SimulationDef{});
+  auto controller = MakeController(ControllerDef{}, sim.world().robot, 1);
+  const double half_base = 0.5 * sim.world().robot.wheel_base_m;
+  int slipping_on_wet = 0, slipping_elsewhere = 0;
+  SensorFrame frame;
+  for (int i = 0; i < static_cast<int>(kRunSeconds * sim.world().robot.encoder_rate_hz); ++i) {
+    frame = sim.Step(controller->Command(frame));
+    const TruthFrame& truth = sim.truth();
+    if (!truth.wheel_slipping) continue;
+    const bool wet = sim.FrictionAt(truth.pose * Vec2{0.0, half_base}) < world.floor.friction ||
+                     sim.FrictionAt(truth.pose * Vec2{0.0, -half_base}) < world.floor.friction;
+    slipping_on_wet += wet;
+    slipping_elsewhere += !wet && !truth.in_contact;
+  }
+  EXPECT_GT(slipping_on_wet, 0);
+  EXPECT_EQ(slipping_elsewhere, 0);
+}
+
 }  // namespace
 }  // namespace irslam::engine
