@@ -335,7 +335,7 @@ Spot WidestSpot(const BgPolygon& face, const std::vector<BgPolygon>& obstacles) 
   for (double y = lo.y + 0.5 * step; y < hi.y; y += step) {
     for (double x = lo.x + 0.5 * step; x < hi.x; x += step) {
       const double c = clearance({x, y});
-      if (c > best.clearance_m) best = {{x, y}, c};
+      if (c > best.clearance_m + 1e-9) best = {{x, y}, c};  // 1 nm: ties go to scan order
     }
   }
   for (int round = 0; round < 2 && best.clearance_m > 0.0; ++round) {
@@ -345,7 +345,7 @@ Spot WidestSpot(const BgPolygon& face, const std::vector<BgPolygon>& obstacles) 
       for (int i = -5; i <= 5; ++i) {
         const Vec2 p{centre.x + i * fine, centre.y + j * fine};
         const double c = clearance(p);
-        if (c > best.clearance_m) best = {p, c};
+        if (c > best.clearance_m + 1e-9) best = {p, c};
       }
     }
     step = fine;
