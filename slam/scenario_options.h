@@ -21,7 +21,8 @@ struct ScenarioOptions {
 
   // Geometric validity of a candidate.
   double max_incidence_rad{DegToRad(70.0)};  // beam vs feature normal
-  double extent_margin_m{0.20};   // hit may lie this far beyond a feature's observed extent
+  double extent_margin_m{0.50};   // hit may lie this far beyond a feature's observed extent
+                                  // (the front beam reaches ~0.4 m ahead of the side beam)
   double corner_tip_margin_m{0.05};  // ... and this far past a corner point (spot width)
 
   // Score terms.

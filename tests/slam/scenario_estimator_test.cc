@@ -1,0 +1,334 @@
+// Specifies scenario based data association (slam/scenario_estimator.h) on constructed scans:
+// pure-Eigen geometry (line segments, one exact ray per beam, seeded Gaussian range noise),
+// exact odometry, no engine. A straight wall, a concave and a convex corner approached along
+// a wall must each end in the right committed scenario; wrong branches die within a bounded
+// number of beams; the N-best cap and merging hold.
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/angle.h"
+#include "core/random.h"
+#include "slam/motion_model.h"
+#include "slam/range_prediction.h"
+#include "slam/scenario_estimator.h"
+
+namespace irslam::slam {
+namespace {
+
+struct Segment {
+  Vec2 a, b;
+};
+
+// Distance along the ray o + t·u(β) to the nearest segment, if any.
+std::optional<double> CastRay(Vec2 o, double beam_rad, const std::vector<Segment>& walls) {
+  const Vec2 d = UnitVector(beam_rad);
+  std::optional<double> best;
+  for (const Segment& s : walls) {
+    const Vec2 e = s.b - s.a;
+    const double denom = Cross(d, e);
+    if (std::abs(denom) < 1e-12) continue;
+    const double t = Cross(s.a - o, e) / denom;
+    const double v = Cross(s.a - o, d) / denom;
+    if (t > 0.0 && v >= 0.0 && v <= 1.0 && (!best || t < *best)) best = t;
+  }
+  return best;
+}
+
+// One motion command of the constructed run: travel ds and turn dθ per encoder step.
+struct Leg {
+  int steps;
+  double ds_m;
+  double dtheta_rad;
+};
+
+struct ConstructedRun {
+  std::vector<Segment> walls;
+  Pose2 start;
+  std::vector<Leg> legs;
+  std::uint64_t seed{1};
+};
+
+struct RunOutcome {
+  Eigen::Vector3d truth;
+  int max_hypotheses{1};
+  int longest_ambiguity_beams{0};  // valid beams while more than one branch lived
+};
+
+constexpr int kStepsPerScan = 5;  // 100 Hz encoders, 20 Hz scans
+
+EstimatorDef MakeDef(Pose2 start) {
+  EstimatorDef def;
+  def.jacobians = "fej";
+  def.robot.sensors = DefaultIrSensors();
+  def.start = start;
+  return def;
+}
+
+// Drives `est` along the legs: integer encoder counts whose motion (SPEC §5.1) is the truth,
+// ranges by ray casting from the true pose with σ = noise_rel · d.
+RunOutcome Drive(const ConstructedRun& run, ScenarioEstimator& est, const EstimatorDef& def) {
+  RandomStream noise(run.seed, "scenario test range noise");
+  RunOutcome out;
+  out.truth = Eigen::Vector3d(run.start.x, run.start.y, run.start.theta_rad);
+  const double mpc = def.robot.metres_per_count();
+  double acc_left = 0.0, acc_right = 0.0;
+  int step = 0, ambiguity = 0;
+  for (const Leg& leg : run.legs) {
+    for (int k = 0; k < leg.steps; ++k, ++step) {
+      acc_left += (leg.ds_m - 0.5 * leg.dtheta_rad * def.robot.wheel_base_m) / mpc;
+      acc_right += (leg.ds_m + 0.5 * leg.dtheta_rad * def.robot.wheel_base_m) / mpc;
+      const auto counts_left = static_cast<std::int32_t>(std::lround(acc_left));
+      const auto counts_right = static_cast<std::int32_t>(std::lround(acc_right));
+      acc_left -= counts_left;
+      acc_right -= counts_right;
+      out.truth = PropagatePose(out.truth, counts_left, counts_right, def.robot);
+      est.Predict(counts_left, counts_right);
+      if (step % kStepsPerScan != kStepsPerScan - 1) continue;
+      std::vector<RangeReading> scan;
+      int valid = 0;
+      for (const SensorModel& s : def.robot.sensors) {
+        const BeamRay ray = MakeBeamRay(out.truth, s);
+        const std::optional<double> d = CastRay(ray.origin, ray.beam_rad, run.walls);
+        RangeReading r;
+        if (d) {
+          const double z = *d + s.noise_rel * *d * noise.Gaussian();
+          if (z > s.max_range_m) {
+            r.status = RangeReading::Status::kNoReturn;
+          } else if (z < s.min_range_m) {
+            r.status = RangeReading::Status::kInvalid;
+          } else {
+            r.status = RangeReading::Status::kValid;
+            r.range_m = z;
+            ++valid;
+          }
+        }
+        scan.push_back(r);
+      }
+      est.Update(scan, nullptr);
+      out.max_hypotheses = std::max(out.max_hypotheses, est.hypotheses());
+      ambiguity = est.hypotheses() > 1 ? ambiguity + valid : 0;
+      out.longest_ambiguity_beams = std::max(out.longest_ambiguity_beams, ambiguity);
+    }
+  }
+  return out;
+}
+
+constexpr double kSpeed_m_per_step = 0.002;  // 0.2 m/s at 100 Hz
+
+// Along y = 0 (free above), 0.35 m from it, heading +x.
+ConstructedRun StraightWallRun(std::uint64_t seed) {
+  return {{{{-5.0, 0.0}, {5.0, 0.0}}}, {0.0, 0.35, 0.0}, {{1000, kSpeed_m_per_step, 0.0}}, seed};
+}
+
+// Along y = 0 into the concave corner (2, 0) with the wall x = 2; turn left on the spot,
+// then along x = 2 upwards.
+ConstructedRun ConcaveCornerRun(std::uint64_t seed) {
+  const int turn_steps = 150;
+  return {{{{-5.0, 0.0}, {2.0, 0.0}}, {{2.0, 0.0}, {2.0, 5.0}}},
+          {0.0, 0.35, 0.0},
+          {{800, kSpeed_m_per_step, 0.0},
+           {turn_steps, 0.0, 0.5 * kPi / turn_steps},
+           {600, kSpeed_m_per_step, 0.0}},
+          seed};
+}
+
+// Along y = 0 to the convex corner (1, 0) where the wall turns down along x = 1; a right arc
+// of radius 0.35 m around the corner, then along x = 1 downwards.
+ConstructedRun ConvexCornerRun(std::uint64_t seed) {
+  const double radius_m = 0.35;
+  const int arc_steps = static_cast<int>(std::lround(0.5 * kPi * radius_m / kSpeed_m_per_step));
+  return {{{{-5.0, 0.0}, {1.0, 0.0}}, {{1.0, 0.0}, {1.0, -5.0}}},
+          {-1.0, 0.35, 0.0},
+          {{1000, kSpeed_m_per_step, 0.0},
+           {arc_steps, kSpeed_m_per_step, -0.5 * kPi / arc_steps},
+           {600, kSpeed_m_per_step, 0.0}},
+          seed};
+}
+
+int CountType(const std::vector<MapFeature>& map, MapFeature::Type type) {
+  int n = 0;
+  for (const MapFeature& f : map) n += f.type == type ? 1 : 0;
+  return n;
+}
+
+const MapFeature* FindType(const std::vector<MapFeature>& map, MapFeature::Type type) {
+  for (const MapFeature& f : map) {
+    if (f.type == type) return &f;
+  }
+  return nullptr;
+}
+
+class ScenarioSeededTest : public ::testing::TestWithParam<std::uint64_t> {};
+
+TEST_P(ScenarioSeededTest, StraightWallCommitsOneKnownWall) {
+  const ConstructedRun run = StraightWallRun(GetParam());
+  const EstimatorDef def = MakeDef(run.start);
+  ScenarioEstimator est(def);
+  const RunOutcome out = Drive(run, est, def);
+  const std::vector<MapFeature> map = est.map();
+  ASSERT_EQ(map.size(), 1u);
+  ASSERT_EQ(map[0].type, MapFeature::Type::kWall);
+  EXPECT_NEAR(map[0].params(0), 0.0, 0.02);                 // r_w of y = 0
+  EXPECT_NEAR(WrapAngle(map[0].params(1)), 0.0, DegToRad(2.0));  // φ_w = 0, free side up
+  EXPECT_EQ(est.hypotheses(), 1);
+  // Once the wall is in the map every beam on it is committed to it.
+  const std::vector<BeamDecision> decisions = est.decisions();
+  std::size_t first_known = decisions.size();
+  for (std::size_t k = 0; k < decisions.size(); ++k) {
+    if (decisions[k].kind == BeamDecision::Kind::kKnownWall) {
+      first_known = k;
+      break;
+    }
+  }
+  ASSERT_LT(first_known, decisions.size());
+  int known = 0;
+  for (std::size_t k = first_known; k < decisions.size(); ++k) {
+    known += decisions[k].kind == BeamDecision::Kind::kKnownWall &&
+             decisions[k].feature_id == map[0].id;
+  }
+  EXPECT_GE(known, static_cast<int>(0.95 * static_cast<double>(decisions.size() - first_known)));
+  EXPECT_NEAR(out.truth(0), est.pose().x, 0.05);
+  EXPECT_NEAR(out.truth(1), est.pose().y, 0.02);
+}
+
+TEST_P(ScenarioSeededTest, ConcaveCornerApproachedAlongWallIsCommittedConcave) {
+  const ConstructedRun run = ConcaveCornerRun(GetParam());
+  const EstimatorDef def = MakeDef(run.start);
+  ScenarioEstimator est(def);
+  Drive(run, est, def);
+  const std::vector<MapFeature> map = est.map();
+  EXPECT_EQ(est.hypotheses(), 1);
+  EXPECT_EQ(CountType(map, MapFeature::Type::kConvexCorner), 0);
+  ASSERT_EQ(CountType(map, MapFeature::Type::kConcaveCorner), 1);
+  const MapFeature* corner = FindType(map, MapFeature::Type::kConcaveCorner);
+  EXPECT_NEAR(corner->params(0), 2.0, 0.05);
+  EXPECT_NEAR(corner->params(1), 0.0, 0.05);
+  // Concave (2, 0) with the incoming wall y = 0 as segment B: φ_c = 0 + π/2.
+  EXPECT_NEAR(WrapAngle(corner->params(2) - 0.5 * kPi), 0.0, DegToRad(3.0));
+  // The wall became segment B and left the state; the beams on x = 2 go to segment A.
+  EXPECT_EQ(CountType(map, MapFeature::Type::kWall), 0);
+  int on_a = 0;
+  for (const BeamDecision& d : est.decisions()) {
+    on_a += d.kind == BeamDecision::Kind::kCornerA && d.feature_id == corner->id;
+  }
+  EXPECT_GE(on_a, 100);
+}
+
+TEST_P(ScenarioSeededTest, ConvexCornerApproachedAlongWallIsCommittedConvex) {
+  const ConstructedRun run = ConvexCornerRun(GetParam());
+  const EstimatorDef def = MakeDef(run.start);
+  ScenarioEstimator est(def);
+  Drive(run, est, def);
+  const std::vector<MapFeature> map = est.map();
+  EXPECT_EQ(est.hypotheses(), 1);
+  EXPECT_EQ(CountType(map, MapFeature::Type::kConcaveCorner), 0);
+  ASSERT_EQ(CountType(map, MapFeature::Type::kConvexCorner), 1);
+  const MapFeature* corner = FindType(map, MapFeature::Type::kConvexCorner);
+  EXPECT_NEAR(corner->params(0), 1.0, 0.05);
+  EXPECT_NEAR(corner->params(1), 0.0, 0.05);
+  // Convex with the incoming wall y = 0 (φ_w = 0) as segment A: φ_c = φ_w − π.
+  EXPECT_NEAR(WrapAngle(corner->params(2) - kPi), 0.0, DegToRad(3.0));
+  EXPECT_EQ(CountType(map, MapFeature::Type::kWall), 0);
+}
+
+TEST_P(ScenarioSeededTest, WrongBranchesDieWithinTheAmbiguityLimit) {
+  // At both corners the readings are ambiguous for a while (corner, a new wall or clutter);
+  // the losing branches die by the measurements within the ambiguity limit (30 beams) —
+  // the drop rule may settle at most the odd beam of a sparse stretch (no returns while
+  // turning around the convex corner still count as travel).
+  for (const ConstructedRun& run : {ConcaveCornerRun(GetParam()), ConvexCornerRun(GetParam())}) {
+    const EstimatorDef def = MakeDef(run.start);
+    ScenarioEstimator est(def);
+    const RunOutcome out = Drive(run, est, def);
+    EXPECT_GT(out.max_hypotheses, 1) << "no branching: nothing was tested";
+    EXPECT_LT(out.longest_ambiguity_beams, def.scenario.ambiguity_max_beams);
+    EXPECT_LE(est.scenario_counters().beams_dropped, 1);
+    EXPECT_GT(est.scenario_counters().commits, 0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, ScenarioSeededTest, ::testing::Values(1, 2, 3, 4, 5));
+
+TEST(ScenarioEstimatorTest, NBestCapBoundsTheLiveBranches) {
+  // With pruning, merging, commits and drops switched off, branches pile up to the cap and
+  // never beyond it.
+  for (int cap : {1, 3, 8}) {
+    const ConstructedRun run = ConcaveCornerRun(1);
+    EstimatorDef def = MakeDef(run.start);
+    def.scenario.max_branches = cap;
+    def.scenario.prune_log_ratio = 1e9;
+    def.scenario.commit_log_ratio = 1e9;
+    def.scenario.ambiguity_max_beams = 1 << 30;
+    def.scenario.ambiguity_max_travel_m = 1e9;
+    def.scenario.merge_pose_chi2 = -1.0;  // no two maps agree
+    ScenarioEstimator est(def);
+    const RunOutcome out = Drive(run, est, def);
+    EXPECT_EQ(out.max_hypotheses, cap);
+    EXPECT_EQ(est.scenario_counters().max_branches, cap);
+  }
+}
+
+TEST(ScenarioEstimatorTest, AgreeingMapsMergeAndDifferentMapsDoNot) {
+  const EstimatorDef def = MakeDef({0.0, 0.35, 0.0});
+  EkfSlam filter(def.robot, def.odometry, JacobianMode::kFej, def.start,
+                 Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal());
+  ScenarioBranch a(filter);
+  ScenarioBranch b(filter);
+  EXPECT_TRUE(MapsAgree(a, b, def.scenario));
+  // A wall in one map only.
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(2, filter.state_size());
+  b.filter.AddFeature(StateKind::kWall, Eigen::Vector2d(0.0, 0.0), G,
+                      Eigen::Vector2d(1e-4, 1e-4).asDiagonal());
+  EXPECT_FALSE(MapsAgree(a, b, def.scenario));
+  a.filter.AddFeature(StateKind::kWall, Eigen::Vector2d(0.005, 0.0), G,
+                      Eigen::Vector2d(1e-4, 1e-4).asDiagonal());
+  EXPECT_TRUE(MapsAgree(a, b, def.scenario));  // 0.5σ apart
+  ScenarioBranch c(a.filter);
+  c.filter.AddFeature(StateKind::kWall, Eigen::Vector2d(1.0, kPi / 2), Eigen::MatrixXd::Zero(2, c.filter.state_size()),
+                      Eigen::Vector2d(1e-4, 1e-4).asDiagonal());
+  ScenarioBranch d(a.filter);
+  d.filter.AddFeature(StateKind::kWall, Eigen::Vector2d(1.05, kPi / 2), Eigen::MatrixXd::Zero(2, d.filter.state_size()),
+                      Eigen::Vector2d(1e-4, 1e-4).asDiagonal());
+  EXPECT_FALSE(MapsAgree(c, d, def.scenario));  // a wall 5σ apart
+}
+
+TEST(ScenarioEstimatorTest, MergingKeepsOneBranchOnAPlainWall) {
+  // Every beam on the wall could also be clutter; those children have the same map and merge.
+  const ConstructedRun run = StraightWallRun(1);
+  const EstimatorDef def = MakeDef(run.start);
+  ScenarioEstimator est(def);
+  Drive(run, est, def);
+  EXPECT_GT(est.scenario_counters().merged, 100);
+  EXPECT_EQ(est.hypotheses(), 1);
+}
+
+TEST(ScenarioEstimatorTest, RejectsBadOptions) {
+  EstimatorDef def = MakeDef({0.0, 0.0, 0.0});
+  def.scenario.max_branches = 0;
+  EXPECT_THROW(ScenarioEstimator{def}, std::invalid_argument);
+  def = MakeDef({0.0, 0.0, 0.0});
+  def.scenario.detection_probability = 1.0;
+  EXPECT_THROW(ScenarioEstimator{def}, std::invalid_argument);
+  def = MakeDef({0.0, 0.0, 0.0});
+  def.robot.sensors.clear();
+  EXPECT_THROW(ScenarioEstimator{def}, std::invalid_argument);
+}
+
+TEST(ScenarioEstimatorTest, SameInputsGiveIdenticalOutputs) {
+  const ConstructedRun run = ConvexCornerRun(3);
+  const EstimatorDef def = MakeDef(run.start);
+  ScenarioEstimator a(def), b(def);
+  Drive(run, a, def);
+  Drive(run, b, def);
+  EXPECT_EQ(a.pose().x, b.pose().x);
+  EXPECT_EQ(a.pose().y, b.pose().y);
+  EXPECT_EQ(a.map().size(), b.map().size());
+  EXPECT_EQ(a.decisions().size(), b.decisions().size());
+}
+
+}  // namespace
+}  // namespace irslam::slam
