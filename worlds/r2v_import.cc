@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -16,6 +17,7 @@
 #include <boost/geometry/geometries/multi_polygon.hpp>
 #include <boost/geometry/geometries/linestring.hpp>
 
+#include "core/angle.h"
 #include "worlds/true_map.h"
 
 namespace irslam::worlds {
@@ -560,6 +562,39 @@ bool HasTouchingWalls(const std::vector<WallDef>& walls, double t) {
   return false;
 }
 
+// The start heading: of 16 directions (0°, 22.5°, …), the one whose ray meets the outer
+// boundary of the free space (true-map loop 0) soonest. A wall follower drives ahead to the
+// first wall and keeps it on its side; starting towards a free-standing wall piece (an
+// island, e.g. a partition between two doorways) it would circle that piece for ever.
+// 0 when no ray meets the outer boundary first.
+double StartHeading(const TrueMap& map, Vec2 start) {
+  double best_heading = 0.0;
+  double best_t = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 16; ++k) {
+    const double heading = WrapAngle(k * kPi / 8.0);
+    const Vec2 u = UnitVector(heading);
+    double nearest = std::numeric_limits<double>::infinity();
+    int nearest_loop = -1;
+    for (const TrueWall& w : map.walls) {
+      // start + t·u = a + s·(b − a), t > 0, 0 ≤ s ≤ 1.
+      const Vec2 e = w.b - w.a;
+      const double denom = Cross(u, e);
+      if (std::abs(denom) < 1e-12) continue;
+      const double t = Cross(w.a - start, e) / denom;
+      const double s = Cross(w.a - start, u) / denom;
+      if (t > 0.0 && s >= 0.0 && s <= 1.0 && t < nearest) {
+        nearest = t;
+        nearest_loop = w.loop;
+      }
+    }
+    if (nearest_loop == 0 && nearest < best_t - 1e-9) {
+      best_t = nearest;
+      best_heading = heading;
+    }
+  }
+  return best_heading;
+}
+
 double RoundMm(double v) {
   const double r = std::round(v * 1000.0) / 1000.0;
   return r == 0.0 ? 0.0 : r;  // no "-0.0" in the JSON
@@ -963,6 +998,7 @@ World ImportR2vPlan(const R2vPlan& plan, const R2vImportOptions& options,
   } catch (const WorldError& e) {
     refuse(std::string("the imported world is not valid: ") + e.what());
   }
+  world.start.theta_rad = StartHeading(true_map, world.start.translation());
   {
     // Free region around the start: outer loop minus island loops of the true map.
     std::map<int, BgLine> loops;

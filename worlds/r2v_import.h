@@ -27,7 +27,9 @@
 //      junctions are squared by extending the ends by half a thickness;
 //   8. optionally, fixture icons become box obstacles;
 //   9. the start pose is the free point farthest from solid in the largest non-balcony room,
-//      with at least robot radius + margin of clearance, heading 0;
+//      with at least robot radius + margin of clearance, heading (in 22.5° steps) towards
+//      the nearest point of the free space's outer boundary that a straight ray meets first
+//      (so a wall follower does not start by circling a free-standing wall piece);
 //  10. coordinates are rounded to millimetres so the JSON is readable; if two wall boxes
 //      would then touch exactly (parallel walls one thickness apart: Boost.Geometry's union
 //      is fragile there), the thickness is raised by 1 mm steps (≤ 5 mm, reported); the
