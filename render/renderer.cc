@@ -347,10 +347,19 @@ struct Renderer::Impl {
     return mask;
   }
 
-  // Blits the marked tiles, one call per horizontal run of marked tiles.
+  // Blits the marked tiles: horizontal runs of marked tiles, merged with the run of the
+  // same columns in the row above, so a band of tiles is one call.
   void BlitTiles(GLuint from, GLuint to, const std::vector<std::uint8_t>& mask) {
     const int tx = tiles_x(), ty = tiles_y(), w = options.width_px, h = options.height_px;
+    struct Run {
+      int a0, a1, b0, b1;  // tiles [a0, a1) × [b0, b1)
+    };
+    std::vector<Run> open, next;
+    auto flush = [&](const Run& r) {
+      Blit(from, to, {r.a0 * kTile, r.b0 * kTile, std::min(w, r.a1 * kTile), std::min(h, r.b1 * kTile)});
+    };
     for (int b = 0; b < ty; ++b) {
+      next.clear();
       for (int a = 0; a < tx;) {
         if (!mask[b * tx + a]) {
           ++a;
@@ -358,10 +367,22 @@ struct Renderer::Impl {
         }
         int end = a;
         while (end < tx && mask[b * tx + end]) ++end;
-        Blit(from, to, {a * kTile, b * kTile, std::min(w, end * kTile), std::min(h, (b + 1) * kTile)});
+        Run run{a, end, b, b + 1};
+        for (Run& o : open) {
+          if (o.a0 == a && o.a1 == end) {
+            run.b0 = o.b0;
+            o.a0 = o.a1 = -1;  // continued below
+          }
+        }
+        next.push_back(run);
         a = end;
       }
+      for (const Run& o : open) {
+        if (o.a0 >= 0) flush(o);
+      }
+      std::swap(open, next);
     }
+    for (const Run& o : open) flush(o);
   }
 
   void Draw(const Scene& scene, Image* image) {
