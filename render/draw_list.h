@@ -56,8 +56,9 @@ class DrawList {
   void FillConvex(const std::vector<Vec2>& polygon, Rgba color);
   // A thick segment with butt ends.
   void Line(Vec2 a, Vec2 b, double width_px, Rgba color);
-  // A thick polyline with mitred joins (bevel-free round fallback at sharp turns). Points
-  // closer than `min_step_px` to the previous kept point are skipped.
+  // A thick polyline with mitred joins (a round join at turns over 120°). Points closer than
+  // `min_step_px` to the previous kept point are skipped, and an open polyline is simplified
+  // (Douglas–Peucker, 0.25 px) so long straight stretches cost two vertices.
   void Polyline(const std::vector<Vec2>& points, double width_px, Rgba color,
                 bool closed = false, double min_step_px = 0.75);
   // A dashed segment: dashes of `dash_px` separated by `gap_px`.

@@ -3,8 +3,13 @@
 // The renderer owns an OSMesa OpenGL 4.5 core context, a multisampled framebuffer (MSAA,
 // 4 samples by default — llvmpipe's maximum) that is resolved into a plain framebuffer and
 // read back. No display and no GPU are needed. Deterministic: the same Scene at the same
-// size gives byte-identical pixels. One Renderer is used from one thread at a time; it makes
-// its context current on each call.
+// size gives byte-identical pixels, whatever was drawn before. One Renderer is used from one
+// thread at a time; it makes its context current on each call.
+//
+// Frames of a run share their background (world, grid, legend): the renderer keeps its
+// multisampled pixels, restores them only in the 32 px tiles the previous frame's foreground
+// touched, and resolves only the tiles that changed. The result equals drawing everything
+// (tested), the cost is that of the moving parts.
 #pragma once
 
 #include <memory>
