@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/angle.h"
 #include "core/random.h"
 #include "worlds/world_error.h"
 
@@ -245,10 +246,38 @@ World GenerateApartment(int rooms, std::uint64_t seed, const ApartmentOptions& o
   for (int i = 1; i < rooms; ++i) {
     if (rects[i].area() > rects[start_room].area()) start_room = i;
   }
+  // Beside one of its walls, at the right-hand wall follower's distance (body radius + the
+  // 0.25 m default follow distance from the wall face), in the middle of the wall, facing
+  // along it with the wall on the right, on the first wall (bottom, right, top, left) with
+  // no doorway within 0.5 m of that spot: the follower takes up the outer boundary at once
+  // instead of wandering into (and circling) a piece of furniture.
   const Rect& sr = rects[start_room];
-  const Vec2 start{Snap(0.5 * (sr.x0 + sr.x1), kGrid_m), Snap(0.5 * (sr.y0 + sr.y1), kGrid_m)};
-  world.start = {start.x, start.y, 0.0};
   const double robot_r = world.robot.radius_m;
+  const double standoff = half_t + robot_r + 0.25;
+  const Vec2 mid{0.5 * (sr.x0 + sr.x1), 0.5 * (sr.y0 + sr.y1)};
+  const struct {
+    Vec2 p;         // start position
+    Vec2 foot;      // its foot on the wall centre line
+    double heading;
+  } beside[4] = {{{mid.x, sr.y0 + standoff}, {mid.x, sr.y0}, 0.0},
+                 {{sr.x1 - standoff, mid.y}, {sr.x1, mid.y}, 0.5 * kPi},
+                 {{mid.x, sr.y1 - standoff}, {mid.x, sr.y1}, kPi},
+                 {{sr.x0 + standoff, mid.y}, {sr.x0, mid.y}, -0.5 * kPi}};
+  int side = 0;
+  for (int k = 0; k < 4; ++k) {
+    bool door_near = false;
+    for (const Door& door : doors) {
+      const Rect opening{std::min(door.a.x, door.b.x), std::min(door.a.y, door.b.y),
+                         std::max(door.a.x, door.b.x), std::max(door.a.y, door.b.y)};
+      if (RectPointDistance(opening, beside[k].foot) < 0.5) door_near = true;
+    }
+    if (!door_near) {
+      side = k;
+      break;
+    }
+  }
+  const Vec2 start{Snap(beside[side].p.x, kGrid_m), Snap(beside[side].p.y, kGrid_m)};
+  world.start = {start.x, start.y, beside[side].heading};
 
   // --- Furniture. -------------------------------------------------------------------------
   const double c = o.clearance_m;

@@ -6,8 +6,10 @@
 // along a random spanning tree, so every room is reachable and there are no loops. Furniture
 // (boxes, free-standing or flush against a wall, and tables standing on four thin legs) keeps
 // ≥ 0.5 m of free space to walls, doors, other furniture and the start, so the world is
-// valid and lint-clean by construction. All draws come from RandomStream(seed, "apartment
-// generator"): the same (rooms, seed) gives the same world everywhere.
+// valid and lint-clean by construction. The start is in the largest room beside a wall, at a
+// wall follower's distance, facing along it with the wall on the right. All draws come from
+// RandomStream(seed, "apartment generator"): the same (rooms, seed) gives the same world
+// everywhere.
 #pragma once
 
 #include <cstdint>
