@@ -49,6 +49,29 @@ TEST(WorldGeneratorTest, HundredSeedsValidateAndAreLintClean) {
   }
 }
 
+TEST(WorldGeneratorTest, StartsBesideAWallWithTheWallOnTheRight) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const World world = GenerateApartment(4, seed);
+    const TrueMap map = ComputeTrueMap(world);
+    // Nearest true wall: 0.17 m body + 0.25 m follow distance from the wall face (±1 cm grid).
+    double nearest = 1e9;
+    Vec2 foot;
+    const Vec2 s = world.start.translation();
+    for (const TrueWall& w : map.walls) {
+      const Vec2 d = w.b - w.a;
+      const double t = std::clamp(Dot(s - w.a, d) / Dot(d, d), 0.0, 1.0);
+      if (Distance(s, w.a + t * d) < nearest) {
+        nearest = Distance(s, w.a + t * d);
+        foot = w.a + t * d;
+      }
+    }
+    EXPECT_NEAR(nearest, 0.42, 0.011) << "seed " << seed;
+    // The wall lies on the robot's right: at heading θ, the direction θ − 90°.
+    const Vec2 right = UnitVector(world.start.theta_rad - 1.5707963267948966);
+    EXPECT_GT(Dot(foot - s, right), 0.41) << "seed " << seed;
+  }
+}
+
 TEST(WorldGeneratorTest, SameSeedGivesIdenticalWorld) {
   EXPECT_EQ(WorldToJson(GenerateApartment(5, 42)), WorldToJson(GenerateApartment(5, 42)));
   EXPECT_NE(WorldToJson(GenerateApartment(5, 42)), WorldToJson(GenerateApartment(5, 43)));
