@@ -24,7 +24,9 @@ struct VideoOptions {
   double fps{30.0};                 // frames per video second
   std::string ffmpeg{"ffmpeg"};     // program name (looked up in PATH) or path
   int crf{20};                      // x264 constant rate factor: 18 ≈ visually lossless
-  std::string x264_preset{"fast"};  // x264 speed/size trade-off
+  // x264 speed/size trade-off. "veryfast" encodes 1280×720 about twice as fast as "fast"
+  // (11 vs 21 ms a frame on the loaded 2-core machine) for files about 1.5× larger.
+  std::string x264_preset{"veryfast"};
 };
 
 class VideoWriter {
