@@ -373,10 +373,12 @@ class Painter {
     if (scene_.estimated_path.size() > 1 || scene_.estimated_pose)
       e.push_back({Swatch::kLine, palette::kEstimate, "SLAM estimate"});
     if (scene_.robot) e.push_back({Swatch::kDisc, palette::kRobotOutline, "robot (true pose)"});
-    bool hit = false, miss = false;
-    for (const Ray& r : scene_.rays) (r.hit ? hit : miss) = true;
-    if (hit) e.push_back({Swatch::kBeam, palette::kBeam, "IR beam, hit"});
-    if (miss) e.push_back({Swatch::kDimBeam, palette::kBeam.WithAlpha(80), "IR beam, no return"});
+    // Both beam entries whenever there are beams: whether a beam returns changes from frame
+    // to frame, and a legend that flickered with it would also defeat the background reuse.
+    if (!scene_.rays.empty()) {
+      e.push_back({Swatch::kBeam, palette::kBeam, "IR beam, hit"});
+      e.push_back({Swatch::kDimBeam, palette::kBeam.WithAlpha(80), "IR beam, no return"});
+    }
     if (!scene_.estimated_walls.empty()) e.push_back({Swatch::kLine, palette::kEstimate, "mapped wall"});
     bool band = false;
     for (const EstimatedWall& w : scene_.estimated_walls) band |= w.cov_r_phi.has_value();
