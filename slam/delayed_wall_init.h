@@ -22,10 +22,11 @@ namespace irslam::slam {
 
 struct WallInitOptions {
   double max_direction_sigma_rad{DegToRad(5.0)};  // SPEC §5.4 default
-  int min_samples{4};             // hit points before a fit is tried
+  int min_samples{12};            // hit points before a fit is tried: a full window, since FEJ
+                                  // linearises at this first estimate for good
   int max_samples{12};            // window length (oldest dropped); caps the clone count
-  double sample_spacing_m{0.03};  // robot travel between samples of one wall
-  double timeout_m{0.6};          // pending wall forgotten after this travel without a hit
+  double sample_spacing_m{0.05};  // robot travel between samples of one wall
+  double timeout_m{1.0};          // pending wall forgotten after this travel without a hit
   double min_spread_m{0.08};      // hit points must span at least this along the fit line
 };
 

@@ -53,6 +53,7 @@ struct EstimatorCounters {
   int beams_for_init{0};        // collected for delayed initialisation
   int walls_initialised{0};
   int corners_initialised{0};
+  double nis_sum{0.0};          // Σ ν²/S of the used beams (time-averaged NIS = nis_sum / beams_used)
 };
 
 class Estimator {

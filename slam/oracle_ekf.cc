@@ -71,6 +71,7 @@ void OracleEkf::Update(const std::vector<RangeReading>& scan,
       continue;
     }
     accepted.push_back(obs);
+    counters_.nis_sum += d2;
   }
   if (!accepted.empty()) {
     filter_.ApplyUpdate(accepted);

@@ -44,12 +44,16 @@ struct RobotModel {
 
 // Odometric noise: each wheel's count u of one interval carries independent Gaussian error
 //   σ_u = a_u · |u| + b_u   [counts],   Q = diag(σ_uL², σ_uR²)   (SPEC §5.1).
-// PROVISIONAL defaults until calibrated against the simulator's slip: 5 % of the counts
-// (carpet-class slip and wheel-radius error of a small vacuum robot) plus 0.3 counts for the
-// encoder's quantisation (1/√12 ≈ 0.29 counts).
+// PROVISIONAL defaults, to be replaced by a reproducible calibration against the simulator.
+// They come from one 600 s Box2D wall-following run in worlds/rectangle.json (seed 1, 100 Hz
+// encoder intervals, ≈ 4.3 counts per interval): summed over windows, the count error is a
+// non-accumulating quantisation part (σ ≈ 0.4 counts at any window length) plus a slow drift
+// (≈ −0.04 % of the counts, 0.36 counts per 1000 intervals between the wheels ⇒ 0.04 rad of
+// heading in 600 s). White noise with a_u = 0.01, b_u = 0.02 counts gives a heading σ of
+// ≈ 0.04 rad after 600 s of such driving, the drift the run showed.
 struct OdometryNoise {
-  double a_u{0.05};  // relative part, dimensionless
-  double b_u{0.3};   // absolute part, counts
+  double a_u{0.01};  // relative part, dimensionless
+  double b_u{0.02};  // absolute part, counts per interval
 };
 
 }  // namespace irslam::slam
