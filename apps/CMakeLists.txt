@@ -9,6 +9,7 @@ add_library(irslam_app
   run_outputs.cc
   run_command.cc
   mc_command.cc
+  monte_carlo.cc
   calibrate_command.cc
   odometry_calibration.cc
   world_commands.cc

@@ -11,13 +11,18 @@ int CalibrateOdometryCommand(const CalibrateOptions& o) {
   std::vector<CalibrationWindowError> windows;
   for (const std::string& path : o.world_paths) {
     const worlds::World world = worlds::LoadWorld(path);
-    for (int i = 0; i < o.runs; ++i) {
-      RunConfig config;
-      config.seed = o.seed + static_cast<std::uint64_t>(i);
-      config.duration_s = o.duration_s;
-      const RunResult run = Run(world, config);
-      const auto w = OdometryWindowErrors(world.robot, run, o.window_s);
-      windows.insert(windows.end(), w.begin(), w.end());
+    std::uint64_t seed = o.seed;
+    for (double speed : o.speeds) {
+      for (int i = 0; i < o.runs; ++i) {
+        RunConfig config;
+        config.seed = seed++;
+        config.duration_s = o.duration_s;
+        config.controller.speed_m_s = speed;
+        config.wheel_radius_tolerance_rel = o.wheel_tolerance;
+        const RunResult run = Run(world, config);
+        const auto w = OdometryWindowErrors(world.robot, run, o.window_s);
+        windows.insert(windows.end(), w.begin(), w.end());
+      }
     }
   }
   const OdometryCalibration cal = FitOdometryNoise(windows);

@@ -23,6 +23,12 @@ void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
       ->check(CLI::IsMember({"none", "ekf", "fej"}))->capture_default_str();
   sub->add_option("--association", o.association, "oracle | scenario")
       ->check(CLI::IsMember({"oracle", "scenario"}))->capture_default_str();
+  sub->add_option("--wheel-tolerance", o.wheel_tolerance,
+                  "Relative sigma of each wheel's true radius, drawn per run (unknown to the estimator)")
+      ->check(CLI::Range(0.0, 0.05))->capture_default_str();
+  sub->add_option("--odometry-noise", o.odometry_noise,
+                  "Estimator odometry noise a_u,b_u (sigma_u = a_u*|u| + b_u counts); default: calibrated")
+      ->expected(2)->delimiter(',')->check(CLI::NonNegativeNumber);
   sub->add_option("--out", o.out_dir, "Output directory")->capture_default_str();
   sub->add_flag("--overwrite", o.overwrite, "Replace outputs that already exist");
   sub->add_flag("-q,--quiet", o.quiet, "No progress bar and no summary line");
@@ -99,6 +105,11 @@ void RegisterCommands(CLI::App& cli, CommandSet& c) {
   cal->add_option("--window", c.calibrate.window_s, "Error window (s)")
       ->check(CLI::Range(0.01, 60.0))->capture_default_str();
   cal->add_option("--seed", c.calibrate.seed, "First seed")->capture_default_str();
+  cal->add_option("--speeds", c.calibrate.speeds, "Cruise speeds to drive at (m/s)")
+      ->delimiter(',')->check(CLI::Range(0.02, 0.3));
+  cal->add_option("--wheel-tolerance", c.calibrate.wheel_tolerance,
+                  "Relative sigma of each wheel's true radius, drawn per run")
+      ->check(CLI::Range(0.0, 0.05))->capture_default_str();
   cal->callback([&c] { c.chosen = [&c] { return CalibrateOdometryCommand(c.calibrate); }; });
 
   CLI::App* gen = cli.add_subcommand("generate", "Generate a random rectilinear apartment (valid by construction)");

@@ -21,6 +21,8 @@ struct RunOptions {
   double speed_m_s{0.2};
   std::string estimator{"none"};
   std::string association{"oracle"};
+  double wheel_tolerance{0.001};
+  std::vector<double> odometry_noise;  // {a_u, b_u}; empty ⇒ the calibrated constants
   std::string out_dir{"out/run"};
   std::string png_path;
   std::string frames_dir;
@@ -72,10 +74,12 @@ struct GenerateOptions {
 
 struct CalibrateOptions {
   std::vector<std::string> world_paths;
-  int runs{4};
-  double duration_s{600.0};
-  double window_s{1.0};
+  int runs{2};
+  double duration_s{300.0};
+  double window_s{5.0};  // about 1 m of travel at cruise speed
   std::uint64_t seed{1};
+  std::vector<double> speeds{0.1, 0.2, 0.3};  // cruise speeds driven: |u| must vary for a_u vs b_u
+  double wheel_tolerance{0.001};
 };
 
 int RunCommand(const RunOptions& options);

@@ -9,8 +9,10 @@
 // model must explain; under the model its variance is v_W = Σ_{i∈W} (a_u·|u_i| + b_u)².
 // (a_u, b_u) maximise Σ_W ln N(e_W; 0, v_W) over both wheels of every window. Windows, not
 // single intervals: count quantisation is bounded (it telescopes) and must not be read as a
-// random walk, and a window of about a second is the time scale on which the filter sees
-// walls again.
+// random walk, and a wheel-radius error is a bias whose effect grows with travel, so the
+// window fixes the travel (default 5 s ≈ 1 m, the usual unit of odometry error specs) over
+// which the white-noise model is made to match it. Driving at several speeds separates
+// a_u from b_u (at one speed |u| is constant and only a_u·|u| + b_u is identifiable).
 #pragma once
 
 #include <cstdint>
@@ -42,10 +44,5 @@ struct OdometryCalibration {
 };
 
 OdometryCalibration FitOdometryNoise(const std::vector<CalibrationWindowError>& windows);
-
-// The odometry noise the estimators use by default, re-derived by
-//   irslam calibrate-odometry worlds/*.json --runs 4 --duration 600
-// (see README, "Odometry noise calibration"); tests/apps re-derive it on a short run.
-inline constexpr slam::OdometryNoise kCalibratedOdometryNoise{0.05, 0.3};
 
 }  // namespace irslam::app

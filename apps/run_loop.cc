@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <cmath>
 
+#include "core/random.h"
 #include "worlds/true_map.h"
 
 namespace irslam::app {
@@ -42,6 +43,7 @@ slam::EstimatorDef MakeEstimatorDef(const worlds::World& world, const RunConfig&
     def.robot.sensors.push_back(m);
   }
   def.start = world.start;
+  def.odometry = config.odometry_noise;
   return def;
 }
 
@@ -51,6 +53,9 @@ RunResult Run(const worlds::World& world, const RunConfig& config, const StepObs
   engine::SimulationDef sim_def;
   sim_def.physics_rate_hz = config.physics_rate_hz;
   sim_def.seed = config.seed;
+  RandomStream wheel_radius(config.seed, "wheel_radius");
+  sim_def.wheel_radius_error_left = config.wheel_radius_tolerance_rel * wheel_radius.Gaussian();
+  sim_def.wheel_radius_error_right = config.wheel_radius_tolerance_rel * wheel_radius.Gaussian();
   engine::Simulation sim(world, sim_def);
   std::unique_ptr<engine::Controller> controller =
       engine::MakeController(config.controller, world.robot, config.seed);

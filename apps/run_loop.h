@@ -19,11 +19,28 @@
 
 namespace irslam::app {
 
+// The odometry noise the estimators use by default, re-derived by (README, "Odometry noise
+// calibration"; tests/apps/odometry_calibration_test.cc checks it on other seeds)
+//   irslam calibrate-odometry worlds/rectangle.json worlds/l_room.json worlds/wet_patch.json \
+//       worlds/furniture_room.json worlds/two_rooms.json --runs 2 --duration 300
+// with its defaults: wall following at 0.1, 0.2 and 0.3 m/s, wheel tolerance 0.1 %, error
+// windows of 5 s (about 1 m of travel).
+inline constexpr slam::OdometryNoise kCalibratedOdometryNoise{0.0299, 0.0066};
+
 // Everything that defines a run besides the world.
 struct RunConfig {
   std::uint64_t seed{1};
   double duration_s{600.0};
   double physics_rate_hz{200.0};
+  // Manufacturing tolerance of the wheel radii: each run's robot has its own true radii
+  // r·(1 + ε_L), r·(1 + ε_R) with ε ~ N(0, tolerance²) drawn from the run's "wheel_radius"
+  // stream, unknown to the estimator (it uses the nominal r). 0.1 % is a consumer robot
+  // after a factory odometry calibration (Borenstein & Feng's UMBmark residuals are of this
+  // order); it is the systematic odometry error on top of physical slip.
+  double wheel_radius_tolerance_rel{0.001};
+  // The estimator's odometry noise σ_u = a_u·|u| + b_u (counts); defaults to the values
+  // re-derived by `irslam calibrate-odometry` (apps/odometry_calibration.h).
+  slam::OdometryNoise odometry_noise{kCalibratedOdometryNoise};
   engine::ControllerDef controller{};
   std::string estimator{"none"};     // none | ekf | fej
   std::string association{"oracle"};  // oracle | scenario

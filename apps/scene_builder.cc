@@ -51,8 +51,29 @@ void SceneBuilder::AddMap(const std::vector<slam::MapFeature>& map, render::Scen
       w.cov_r_phi = render::Cov2{f.covariance(0, 0), f.covariance(0, 1), f.covariance(1, 1)};
       scene->estimated_walls.push_back(w);
     } else {
+      // The corner's two segments, drawn as walls over their observed lengths (extent_min:
+      // along A from c, extent_max: along B from c), with free space on each wall's left.
+      const Vec2 vertex{f.params[0], f.params[1]};
+      const double phi_c = f.params[2];
+      const bool concave = f.type == slam::MapFeature::Type::kConcaveCorner;
+      const Vec2 along_a = UnitVector(phi_c), along_b = UnitVector(phi_c + 0.5 * kPi);
+      for (const auto& [direction, length] : {std::pair{along_a, f.extent_min}, std::pair{along_b, f.extent_max}}) {
+        if (!(length > 0.0)) continue;
+        // Segment A of a concave corner has free space to its left going away from c; the
+        // others are the mirror cases.
+        const bool away = concave == (direction == along_a);
+        const Vec2 from = away ? vertex : vertex + length * direction;
+        const Vec2 to = away ? vertex + length * direction : vertex;
+        const double phi = std::atan2(to.y - from.y, to.x - from.x);
+        render::EstimatedWall w;
+        w.phi_rad = phi;
+        w.r_m = Dot(Perp(UnitVector(phi)), from);
+        w.s_begin_m = Dot(UnitVector(phi), from);
+        w.s_end_m = Dot(UnitVector(phi), to);
+        scene->estimated_walls.push_back(w);
+      }
       render::EstimatedCorner c;
-      c.p = {f.params[0], f.params[1]};
+      c.p = vertex;
       c.phi_c_rad = f.params[2];
       c.concave = f.type == slam::MapFeature::Type::kConcaveCorner;
       c.cov_xy = render::Cov2{f.covariance(0, 0), f.covariance(0, 1), f.covariance(1, 1)};

@@ -1,0 +1,68 @@
+// The estimator's odometry noise describes the simulator's real encoder error (issue 3):
+// re-deriving it from a short seeded simulation lands near the constants the estimators use.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "apps/odometry_calibration.h"
+#include "core/random.h"
+#include "worlds/world_loader.h"
+
+namespace irslam::app {
+namespace {
+
+TEST(OdometryCalibrationTest, FitRecoversKnownNoiseFromSyntheticWindows) {
+  // Windows whose errors are drawn from σ_u = 0.02·|u| + 0.1 per interval, each window at its
+  // own speed (as the calibration drives at several): the fit must find those numbers back.
+  RandomStream rng(3, "calibration");
+  std::vector<CalibrationWindowError> windows;
+  for (int w = 0; w < 4000; ++w) {
+    CalibrationWindowError e;
+    const double speed_counts = 1.0 + 9.0 * rng.Uniform();
+    for (int i = 0; i < 100; ++i) {
+      const double u = speed_counts;
+      e.error_counts += rng.Gaussian(0.0, 0.02 * u + 0.1);
+      e.sum_abs_u += u;
+      e.sum_u2 += u * u;
+      ++e.intervals;
+    }
+    windows.push_back(e);
+  }
+  const OdometryCalibration cal = FitOdometryNoise(windows);
+  EXPECT_NEAR(cal.noise.a_u, 0.02, 0.004);
+  EXPECT_NEAR(cal.noise.b_u, 0.1, 0.03);
+  EXPECT_NEAR(cal.mean_normalised_error, 1.0, 0.05);
+}
+
+TEST(OdometryCalibrationTest, ShippedConstantsDescribeTheSimulatorsError) {
+  // The same procedure as `irslam calibrate-odometry` on other seeds: the normalised window
+  // error e²/v at the shipped constants must be near 1 (the χ²₁ mean), i.e. the constants
+  // neither hide nor exaggerate the simulator's odometry error. The wheel-radius bias is
+  // drawn once per run, so runs (not windows) are the independent samples: 60 runs × 2
+  // wheels give a standard error of about √(2/120) ≈ 0.13 on the mean; the band is ±3 of it.
+  std::vector<CalibrationWindowError> windows;
+  for (const char* name : {"rectangle.json", "wet_patch.json", "furniture_room.json"}) {
+    const worlds::World world = worlds::LoadWorld(std::string(IRSLAM_SOURCE_DIR) + "/worlds/" + name);
+    for (std::uint64_t seed = 100; seed < 120; ++seed) {
+      RunConfig config;
+      config.seed = seed;
+      config.duration_s = 60.0;
+      config.controller.speed_m_s = 0.1 + 0.1 * static_cast<double>(seed % 3);  // 0.1, 0.2, 0.3 m/s
+      const RunResult run = app::Run(world, config);
+      const auto w = OdometryWindowErrors(world.robot, run, 5.0);
+      windows.insert(windows.end(), w.begin(), w.end());
+    }
+  }
+  const OdometryCalibration fit = FitOdometryNoise(windows);
+  double normalised = 0.0;
+  for (const CalibrationWindowError& w : windows) {
+    const double a = kCalibratedOdometryNoise.a_u, b = kCalibratedOdometryNoise.b_u;
+    normalised += w.error_counts * w.error_counts /
+                  (a * a * w.sum_u2 + 2 * a * b * w.sum_abs_u + w.intervals * b * b);
+  }
+  normalised /= static_cast<double>(windows.size());
+  EXPECT_NEAR(normalised, 1.0, 0.4) << "refit: a_u = " << fit.noise.a_u << ", b_u = " << fit.noise.b_u;
+}
+
+}  // namespace
+}  // namespace irslam::app
