@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "core/random.h"
+#include "slam/scenario_estimator.h"
+#include "slam/scenario_estimator.h"
 #include "worlds/true_map.h"
 
 namespace irslam::app {
@@ -68,7 +70,7 @@ RunResult Run(const worlds::World& world, const RunConfig& config, const StepObs
     if (config.association == "oracle") {
       estimator = slam::MakeOracleEkf(est_def, MakeTopology(sim.true_map()));
     } else {
-      throw std::invalid_argument("--association scenario is not available yet");
+      estimator = slam::MakeScenarioEkf(est_def);
     }
   }
 
@@ -94,9 +96,12 @@ RunResult Run(const worlds::World& world, const RunConfig& config, const StepObs
     if (estimator) estimator->Predict(frame.ticks_left, frame.ticks_right);
     if (frame.has_scan()) {
       labels.assign(frame.ranges.size(), {});
+      std::vector<int>& scan_labels = result.scan_labels.emplace_back(frame.ranges.size(), -2);
       for (std::size_t i = 0; i < frame.ranges.size() && i < truth.beams.size(); ++i) {
         const engine::BeamTruth& beam = truth.beams[i];
-        if (!frame.ranges[i].valid() || !beam.hit) continue;
+        if (!frame.ranges[i].valid()) continue;
+        scan_labels[i] = beam.hit ? beam.true_wall : -1;
+        if (!beam.hit) continue;
         labels[i].true_wall = beam.true_wall;
         if (beam.true_wall < 0) continue;
         result.wall_seen[beam.true_wall] = true;
@@ -137,6 +142,9 @@ RunResult Run(const worlds::World& world, const RunConfig& config, const StepObs
   if (estimator) {
     result.map = estimator->map();
     result.counters = estimator->counters();
+    if (const auto* scenario = dynamic_cast<const slam::ScenarioEstimator*>(estimator.get())) {
+      result.decisions = scenario->decisions();
+    }
   }
   result.physics_steps = sim.physics_steps();
   result.distance_m = sim.distance_m();

@@ -15,6 +15,7 @@
 #include "engine/controller.h"
 #include "engine/simulation.h"
 #include "slam/estimator.h"
+#include "slam/scenario_hypothesis.h"
 #include "worlds/world.h"
 
 namespace irslam::app {
@@ -87,7 +88,12 @@ struct RunResult {
   double distance_m{0.0};
   int bumps{0};
   int hypotheses_max{0};
-  slam::EstimatorCounters counters;  // what the estimator did with the beams
+  slam::EstimatorCounters counters;
+  // Ground-truth label (true wall index, −1: clutter or nothing) per scan and sensor, in the
+  // order scans were given to the estimator; valid readings only (others −2).
+  std::vector<std::vector<int>> scan_labels;
+  // Scenario association only: the committed decision of every valid beam.
+  std::vector<slam::BeamDecision> decisions;  // what the estimator did with the beams
 };
 
 // Runs `config` in `world`. `progress` gets the completed fraction now and then.

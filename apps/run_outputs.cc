@@ -102,6 +102,19 @@ std::string MetricsToJson(const RunMetrics& m) {
                     {"invalid", c.beams_invalid},   {"unlabelled", c.beams_unlabelled},
                     {"for_init", c.beams_for_init}, {"walls_initialised", c.walls_initialised},
                     {"corners_initialised", c.corners_initialised}};
+    if (m.confusion) {
+      const AssociationConfusion& a = *m.confusion;
+      out["association_confusion"] = {
+          {"beams", a.beams},
+          {"feature_correct", a.feature_correct},
+          {"feature_wrong", a.feature_wrong},
+          {"clutter_as_feature", a.clutter_as_feature},
+          {"wall_as_clutter", a.wall_as_clutter},
+          {"clutter_as_clutter", a.clutter_as_clutter},
+          {"new_feature", a.new_feature},
+          {"new_feature_on_clutter", a.new_feature_on_clutter},
+          {"dropped", a.dropped}};
+    }
     j["slam"] = out;
   } else {
     j["slam"] = nullptr;

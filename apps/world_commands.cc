@@ -10,6 +10,8 @@
 #include "render/world_preview.h"
 #include "worlds/r2v_import.h"
 #include "worlds/true_map.h"
+#include "worlds/world_generator.h"
+#include "worlds/world_lint.h"
 #include "worlds/world_loader.h"
 
 namespace irslam::app {
@@ -30,8 +32,18 @@ int ValidateCommand(const ValidateOptions& options) {
     try {
       const worlds::World world = worlds::LoadWorld(path);
       const worlds::TrueMap map = worlds::ComputeTrueMap(world);
-      std::printf("%s: ok (%s: %zu walls, %zu corners in the true map)\n", path.c_str(),
-                  world.name.c_str(), map.walls.size(), map.corners.size());
+      const std::vector<worlds::LintWarning> warnings = worlds::LintWorld(world, map);
+      for (const worlds::LintWarning& w : warnings) {
+        std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w.message.c_str());
+      }
+      if (options.warnings_as_errors && !warnings.empty()) {
+        std::fprintf(stderr, "%s: %zu geometry warning(s) (--strict)\n", path.c_str(), warnings.size());
+        ++failures;
+        continue;
+      }
+      std::printf("%s: ok (%s: %zu walls, %zu corners in the true map, %zu warning(s))\n",
+                  path.c_str(), world.name.c_str(), map.walls.size(), map.corners.size(),
+                  warnings.size());
     } catch (const worlds::WorldError& e) {
       std::fprintf(stderr, "%s\n", e.what());
       ++failures;
@@ -77,7 +89,13 @@ int ImportR2vCommand(const ImportOptions& options) {
 }
 
 int GenerateCommand(const GenerateOptions& options) {
-  throw UsageError("generate: not available in this build yet");
+  CheckWritableFile(options.out_path, options.overwrite);
+  const worlds::World world = worlds::GenerateApartment(options.rooms, options.seed);
+  WriteText(options.out_path, worlds::WorldToJson(world));
+  const worlds::TrueMap map = worlds::ComputeTrueMap(world);
+  std::fprintf(stderr, "%s: %d rooms, %zu true walls, %zu corners\n", options.out_path.c_str(),
+               options.rooms, map.walls.size(), map.corners.size());
+  return 0;
 }
 
 }  // namespace irslam::app
