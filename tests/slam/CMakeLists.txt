@@ -14,6 +14,4 @@ irslam_test(NAME slam_test
     wall_model_test.cc
   LIBS irslam_slam_synthetic)
 
-# Local exploration tools (not part of the suite) may live in local_tools.cmake.
-include(${CMAKE_CURRENT_SOURCE_DIR}/local_tools.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/scenario.cmake OPTIONAL)
