@@ -239,7 +239,7 @@ void ScenarioEstimator::ProcessScan(const std::vector<RangeReading>& scan,
       hits[i] = PredictHits(branch, i, o);
       if (scan[i].status != RangeReading::Status::kNoReturn) continue;
       for (const PredictedHit& h : hits[i]) {
-        if (h.well_inside) {
+        if (h.in_range && h.well_inside) {
           base += log_missed;
           break;
         }
@@ -248,15 +248,18 @@ void ScenarioEstimator::ProcessScan(const std::vector<RangeReading>& scan,
     // Does candidate c of beam i pass through a feature it should have hit?
     const auto missed = [&](int i, const BeamCandidate& c) {
       for (const PredictedHit& h : hits[i]) {
-        if (c.kind == BeamCandidate::Kind::kKnown && h.feature_id == c.obs.feature_id &&
-            h.segment == c.obs.segment) {
+        if (!h.in_range) continue;
+        if (c.kind == BeamCandidate::Kind::kKnown && h.obs.feature_id == c.obs.feature_id &&
+            h.obs.segment == c.obs.segment) {
           continue;
         }
-        if (h.predicted_m + o.missed_sigmas * h.sigma_m < scan[i].range_m) return true;
+        if (h.obs.predicted_m + o.missed_sigmas * std::sqrt(h.S) < scan[i].range_m) return true;
       }
       return false;
     };
-    for (int i : beams) cands.push_back(EnumerateCandidates(branch, i, scan[i].range_m, o));
+    for (int i : beams) {
+      cands.push_back(EnumerateCandidates(branch, i, scan[i].range_m, hits[i], o));
+    }
 
     std::vector<int> choice(beams.size(), 0);
     while (true) {

@@ -49,21 +49,20 @@ std::vector<CornerSegment> SegmentsOf(const StateBlock& b) {
 }  // namespace
 
 std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int sensor,
-                                               double range_m, const ScenarioOptions& o) {
+                                               double range_m,
+                                               const std::vector<PredictedHit>& hits,
+                                               const ScenarioOptions& o) {
   const EkfSlam& f = branch.filter;
   std::vector<BeamCandidate> out;
-  for (const StateBlock& b : f.blocks()) {
-    if (!IsMapFeature(b)) continue;
-    for (CornerSegment segment : SegmentsOf(b)) {
-      BeamCandidate c;
-      c.kind = BeamCandidate::Kind::kKnown;
-      c.obs = f.PredictBeam(b.id, segment, sensor, range_m);
-      if (!c.obs.valid || !WithinExtent(b, segment, c.obs.along_m, o)) continue;
-      const double S = f.InnovationCovariance(std::span(&c.obs, 1))(0, 0);
-      c.nis = c.obs.nu * c.obs.nu / S;
-      if (c.nis > o.gate_one_beam_chi2) continue;
-      out.push_back(c);
-    }
+  for (const PredictedHit& h : hits) {
+    BeamCandidate c;
+    c.kind = BeamCandidate::Kind::kKnown;
+    c.obs = h.obs;
+    c.obs.range_m = range_m;
+    c.obs.nu = range_m - h.obs.predicted_m;
+    c.nis = c.obs.nu * c.obs.nu / h.S;
+    if (c.nis > o.gate_one_beam_chi2) continue;
+    out.push_back(c);
   }
   // New corners from stand-alone walls.
   const SensorModel& model = f.robot().sensors[sensor];
@@ -114,19 +113,28 @@ std::vector<PredictedHit> PredictHits(const ScenarioBranch& branch, int sensor,
                                       const ScenarioOptions& o) {
   const EkfSlam& f = branch.filter;
   const SensorModel& model = f.robot().sensors[sensor];
+  const Vec2 origin = MakeBeamRay(f.mean().head<3>(), model).origin;
   std::vector<PredictedHit> out;
   for (const StateBlock& b : f.blocks()) {
     if (!IsMapFeature(b)) continue;
     for (CornerSegment segment : SegmentsOf(b)) {
-      const BeamObservation obs = f.PredictBeam(b.id, segment, sensor, 0.0);
-      if (!obs.valid || !WithinExtent(b, segment, obs.along_m, o)) continue;
-      if (obs.predicted_m < model.min_range_m ||
-          obs.predicted_m > model.max_range_m - o.missed_range_margin_m) {
-        continue;
-      }
-      const double S = f.InnovationCovariance(std::span(&obs, 1))(0, 0);
-      out.push_back({b.id, segment, obs.predicted_m, std::sqrt(S),
-                     WellInsideExtent(b, segment, obs.along_m, o)});
+      // Out of reach: the line is farther from the sensor than its maximum range.
+      const Eigen::Vector2d line =
+          b.kind == StateKind::kWall
+              ? Eigen::Vector2d(f.mean().segment<2>(b.offset))
+              : CornerSegmentWall(f.mean().segment<3>(b.offset),
+                                  b.kind == StateKind::kConcaveCorner ? CornerType::kConcave
+                                                                      : CornerType::kConvex,
+                                  segment);
+      if (std::abs(WallSignedDistance(line, origin)) > model.max_range_m) continue;
+      PredictedHit h;
+      h.obs = f.PredictBeam(b.id, segment, sensor, 0.0);
+      if (!h.obs.valid || !WithinExtent(b, segment, h.obs.along_m, o)) continue;
+      h.S = f.InnovationCovariance(std::span(&h.obs, 1))(0, 0);
+      h.in_range = h.obs.predicted_m >= model.min_range_m &&
+                   h.obs.predicted_m <= model.max_range_m - o.missed_range_margin_m;
+      h.well_inside = WellInsideExtent(b, segment, h.obs.along_m, o);
+      out.push_back(h);
     }
   }
   return out;

@@ -72,25 +72,28 @@ struct BeamCandidate {
   CornerSegment wall_segment{CornerSegment::kA};  // which segment W becomes
 };
 
-// The candidates of beam `sensor` with reading `range_m` in `branch`, unexplained last.
-std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int sensor,
-                                               double range_m, const ScenarioOptions& options);
-
-// A mapped feature's predicted hit of one beam: valid geometry, within the feature's
-// extent plus margin, and inside the sensor's range.
+// A mapped feature's predicted hit of one beam: valid geometry and within the feature's
+// extent plus margin (features out of the beam's reach are skipped before predicting).
 struct PredictedHit {
-  int feature_id{-1};
-  CornerSegment segment{CornerSegment::kA};
-  double predicted_m{0.0};
-  double sigma_m{0.0};     // √S of the prediction
+  BeamObservation obs;     // linearised at range 0: set range_m / nu for a reading
+  double S{0.0};           // H P Hᵀ + R of the prediction
+  bool in_range{false};    // predicted range within [min range, max range − margin]
   bool well_inside{false};  // inside the extent by missed_inner_margin_m
 };
 
-// Every feature that predicts a hit of beam `sensor` (for missed detections: a reading
-// beyond a predicted hit by more than missed_sigmas σ, or no return although a hit well
-// inside an extent was predicted, means a mapped feature should have been seen and was not).
+// Every feature that predicts a hit of beam `sensor` (for candidates, and for missed
+// detections: a reading beyond an in-range predicted hit by more than missed_sigmas σ, or no
+// return although a hit well inside an extent was predicted, means a mapped feature should
+// have been seen and was not).
 std::vector<PredictedHit> PredictHits(const ScenarioBranch& branch, int sensor,
                                       const ScenarioOptions& options);
+
+// The candidates of beam `sensor` with reading `range_m` in `branch` (its predicted `hits`),
+// unexplained last.
+std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int sensor,
+                                               double range_m,
+                                               const std::vector<PredictedHit>& hits,
+                                               const ScenarioOptions& options);
 
 // Initialises the corner of candidate `c` (kNewCorner) in the branch's filter from its wall
 // and the beam: full joint covariance (SPEC §5.3), the wall leaves the state. Returns the
