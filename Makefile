@@ -17,13 +17,19 @@ build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
 
 demo: build
-	@$(BUILD)/apps/irslam run $(DEMO_WORLD) --seed 1 --duration 600 --out out/demo
+	@$(BUILD)/apps/irslam run $(DEMO_WORLD) --seed 1 --duration 600 --estimator fej \
+	  --association scenario --out out/demo --png out/demo/final.png --video out/demo/run.mp4 \
+	  --overwrite
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 
 bench: build
 	@bash scripts/bench.sh $(BUILD)
+
+# The README's pictures and a preview of every shipped world (docs/worlds/).
+docs: build
+	@bash scripts/make_docs.sh $(BUILD)
 
 clean:
 	@rm -rf $(BUILD)
