@@ -8,6 +8,7 @@ add_library(irslam_slam
   evaluation.cc
   feature_init.cc
   motion_model.cc
+  odometry_calibration.cc
   oracle_ekf.cc
   wall_model.cc
 )
