@@ -17,3 +17,5 @@ tmp=$(mktemp -d)
   --out "$tmp" --png docs/run_two_rooms.png --overwrite -q
 rm -rf "$tmp"
 echo "docs/: $(ls docs/worlds | wc -l) world previews, docs/run_l_room.png, docs/run_two_rooms.png"
+"$build/examples/drive_square" docs/example_drive_square.png >/dev/null
+"$build/examples/map_l_room" docs/example_map_l_room.png >/dev/null

@@ -1,0 +1,10 @@
+foreach(example drive_square map_l_room)
+  add_executable(${example} ${CMAKE_CURRENT_LIST_DIR}/${example}.cc)
+  target_link_libraries(${example} PRIVATE irslam::app)
+  target_compile_definitions(${example} PRIVATE IRSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  irslam_warnings(${example})
+  if(IRSLAM_BUILD_TESTS)
+    add_test(NAME example_${example}
+             COMMAND ${example} ${CMAKE_CURRENT_BINARY_DIR}/${example}.png)
+  endif()
+endforeach()
