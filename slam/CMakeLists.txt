@@ -8,7 +8,6 @@ add_library(irslam_slam
   evaluation.cc
   feature_init.cc
   motion_model.cc
-  odometry_calibration.cc
   oracle_ekf.cc
   wall_model.cc
 )

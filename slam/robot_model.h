@@ -44,8 +44,9 @@ struct RobotModel {
 
 // Odometric noise: each wheel's count u of one interval carries independent Gaussian error
 //   σ_u = a_u · |u| + b_u   [counts],   Q = diag(σ_uL², σ_uR²)   (SPEC §5.1).
-// PROVISIONAL defaults, to be replaced by a reproducible calibration against the simulator.
-// They come from one 600 s Box2D wall-following run in worlds/rectangle.json (seed 1, 100 Hz
+// Library defaults for estimators built by hand (the slam tests' synthetic robot). Runs of
+// the irslam program use the calibrated constants of apps/run_loop.h
+// (kCalibratedOdometryNoise, re-derived by `irslam calibrate-odometry`). These came from one 600 s Box2D wall-following run in worlds/rectangle.json (seed 1, 100 Hz
 // encoder intervals, ≈ 4.3 counts per interval): summed over windows, the count error is a
 // non-accumulating quantisation part (σ ≈ 0.4 counts at any window length) plus a slow drift
 // (≈ −0.04 % of the counts, 0.36 counts per 1000 intervals between the wheels ⇒ 0.04 rad of

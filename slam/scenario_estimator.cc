@@ -37,6 +37,7 @@ void Validate(const ScenarioOptions& o) {
   Require(o.ambiguity_max_beams >= 1 && o.ambiguity_max_travel_m > 0.0,
           "ambiguity limits must be > 0");
   Require(o.track_residual_p > 0.0 && o.track_residual_p < 1.0, "track_residual_p in (0, 1)");
+  Require(o.max_tracks >= 1, "max_tracks must be ≥ 1");
 }
 
 EkfSlam MakeFilter(const EstimatorDef& def) {
@@ -469,6 +470,14 @@ void ScenarioEstimator::HandleUnexplained(ScenarioBranch& branch, int sensor, do
     }
   }
   if (best == nullptr) {
+    if (static_cast<int>(branch.tracks.size()) >= o.max_tracks) {
+      const auto stalest = std::min_element(
+          branch.tracks.begin(), branch.tracks.end(), [](const WallTrack& a, const WallTrack& b) {
+            return a.pending.last_sample_odometer_m < b.pending.last_sample_odometer_m;
+          });
+      branch.track_outcomes.emplace_back(stalest->id, -1);
+      branch.tracks.erase(stalest);
+    }
     branch.tracks.push_back(WallTrack{branch.next_track_id++, {}, p});
     best = &branch.tracks.back();
   }

@@ -64,6 +64,8 @@ struct ScenarioOptions {
   double track_line_gate_m{0.04};    // a hit joins a fitted track within this of its line
   double track_point_gate_m{0.20};   // ... or an unfitted track within this of its last hit
   double track_residual_p{0.99};     // TLS residual χ² test before a track becomes a wall
+  int max_tracks{4};  // live tracks per branch; a new one retires the stalest (its pose
+                      // clones make every update of the branch dearer)
   double duplicate_angle_rad{DegToRad(10.0)};  // a track's wall matching a mapped line
   double duplicate_angle_sigmas{3.0};          // (or within this many of its direction σ)
   double duplicate_offset_m{0.08};             // this closely is not a new wall

@@ -10,7 +10,6 @@ irslam_test(NAME slam_test
     evaluation_test.cc
     feature_init_test.cc
     motion_model_test.cc
-    odometry_calibration_test.cc
     oracle_ekf_test.cc
     wall_model_test.cc
   LIBS irslam_slam_synthetic)
