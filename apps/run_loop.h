@@ -22,8 +22,8 @@ namespace irslam::app {
 
 // The odometry noise the estimators use by default, re-derived by (README, "Odometry noise
 // calibration"; tests/apps/odometry_calibration_test.cc checks it on other seeds)
-//   irslam calibrate-odometry worlds/rectangle.json worlds/l_room.json worlds/wet_patch.json \
-//       worlds/furniture_room.json worlds/two_rooms.json --runs 2 --duration 300
+//   irslam calibrate-odometry worlds/rectangle.json worlds/l_room.json worlds/wet_patch.json
+//                             worlds/furniture_room.json worlds/two_rooms.json
 // with its defaults: wall following at 0.1, 0.2 and 0.3 m/s, wheel tolerance 0.1 %, error
 // windows of 5 s (about 1 m of travel).
 inline constexpr slam::OdometryNoise kCalibratedOdometryNoise{0.0299, 0.0066};
