@@ -5,7 +5,7 @@ JOBS ?= 2
 BUILD ?= build
 DEMO_WORLD ?= worlds/rectangle.json
 
-.PHONY: setup configure build demo test bench docs clean
+.PHONY: setup configure build demo test targets bench docs clean
 
 setup:
 	@bash scripts/setup.sh
@@ -22,7 +22,11 @@ demo: build
 	  --overwrite
 
 test: build
-	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS) -LE target
+
+# Acceptance checks of targets not met yet (README, "Open targets"); expected to fail.
+targets: build
+	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS) -L target
 
 bench: build
 	@bash scripts/bench.sh $(BUILD)

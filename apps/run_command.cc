@@ -121,7 +121,8 @@ int RunCommand(const RunOptions& o) {
     ro.width_px = o.width;
     ro.height_px = o.height;
     renderer = std::make_unique<render::Renderer>(ro);
-    scenes = std::make_unique<SceneBuilder>(world);  // LoadWorld fills in default sensors
+    scenes = std::make_unique<SceneBuilder>(world, config.estimator,  // LoadWorld fills in sensors
+                                            config.association == "scenario");
   }
   if (!o.video_path.empty()) {
     render::VideoOptions vo;
@@ -156,7 +157,7 @@ int RunCommand(const RunOptions& o) {
   bar.Finish();
   if (video) video->Close();
   if (!o.png_path.empty()) {
-    render::WritePng(renderer->Render(scenes->BuildFinal(result, config.estimator)), o.png_path);
+    render::WritePng(renderer->Render(scenes->BuildFinal(result)), o.png_path);
   }
 
   const RunMetrics metrics = ComputeMetrics(world, true_map, config, result);

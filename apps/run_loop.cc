@@ -6,7 +6,6 @@
 
 #include "core/random.h"
 #include "slam/scenario_estimator.h"
-#include "slam/scenario_estimator.h"
 #include "worlds/true_map.h"
 
 namespace irslam::app {

@@ -14,7 +14,8 @@ render::Cov2 PositionCov(const Cov3& c) { return {c[0], c[1], c[3]}; }
 
 }  // namespace
 
-SceneBuilder::SceneBuilder(const worlds::World& world) : world_(world) {
+SceneBuilder::SceneBuilder(const worlds::World& world, std::string estimator, bool scenario)
+    : world_(world), estimator_(std::move(estimator)), scenario_(scenario) {
   base_ = render::MakeWorldPreview(world);
   // A run frame shows the world as the robot meets it: no true-map overlay, no grid.
   base_.true_walls.clear();
@@ -98,44 +99,38 @@ render::Scene SceneBuilder::Build(const StepView& view, std::optional<double> sp
   }
   const bool with_estimate = view.slam != nullptr;
   AddPaths(view.steps, with_estimate, &scene);
-  if (!view.steps.empty()) {
-    const StepRecord& last = view.steps.back();
-    scene.overlay.time_s = last.time_s;
-    scene.overlay.odometry_position_error_m = Distance(last.truth.translation(), last.dead_reckoning.translation());
-    if (with_estimate) {
-      scene.estimated_pose = last.estimate;
-      scene.estimated_pose_cov_xy = PositionCov(last.estimate_cov);
-      scene.estimated_heading_var_rad2 = last.estimate_cov[5];
-      scene.overlay.slam_position_error_m = Distance(last.truth.translation(), last.estimate.translation());
-      scene.overlay.slam_heading_error_rad =
-          std::abs(WrapAngle(last.estimate.theta_rad - last.truth.theta_rad));
-      AddMap(view.slam->map(), &scene);
-      if (view.slam->hypotheses() > 1 || speedup) scene.overlay.hypotheses = view.slam->hypotheses();
-    }
+  if (!view.steps.empty()) AddLatest(view.steps.back(), with_estimate, &scene);
+  if (with_estimate) {
+    AddMap(view.slam->map(), &scene);
+    if (scenario_) scene.overlay.hypotheses = view.slam->hypotheses();
   }
   scene.overlay.speedup = speedup;
   return scene;
 }
 
-render::Scene SceneBuilder::BuildFinal(const RunResult& result, const std::string& estimator) const {
+void SceneBuilder::AddLatest(const StepRecord& last, bool with_estimate, render::Scene* scene) {
+  scene->overlay.time_s = last.time_s;
+  scene->overlay.odometry_position_error_m =
+      Distance(last.truth.translation(), last.dead_reckoning.translation());
+  if (!with_estimate) return;
+  scene->estimated_pose = last.estimate;
+  scene->estimated_pose_cov_xy = PositionCov(last.estimate_cov);
+  scene->estimated_heading_var_rad2 = last.estimate_cov[5];
+  scene->overlay.slam_position_error_m = Distance(last.truth.translation(), last.estimate.translation());
+  scene->overlay.slam_heading_error_rad =
+      std::abs(WrapAngle(last.estimate.theta_rad - last.truth.theta_rad));
+}
+
+render::Scene SceneBuilder::BuildFinal(const RunResult& result) const {
   render::Scene scene = base_;
-  const bool with_estimate = estimator != "none";
+  const bool with_estimate = estimator_ != "none";
   AddPaths(result.steps, with_estimate, &scene);
   if (!result.steps.empty()) {
-    const StepRecord& last = result.steps.back();
-    scene.robot = last.truth;
-    scene.overlay.time_s = last.time_s;
-    scene.overlay.odometry_position_error_m = Distance(last.truth.translation(), last.dead_reckoning.translation());
-    if (with_estimate) {
-      scene.estimated_pose = last.estimate;
-      scene.estimated_pose_cov_xy = PositionCov(last.estimate_cov);
-      scene.estimated_heading_var_rad2 = last.estimate_cov[5];
-      scene.overlay.slam_position_error_m = Distance(last.truth.translation(), last.estimate.translation());
-      scene.overlay.slam_heading_error_rad =
-          std::abs(WrapAngle(last.estimate.theta_rad - last.truth.theta_rad));
-    }
+    scene.robot = result.steps.back().truth;
+    AddLatest(result.steps.back(), with_estimate, &scene);
   }
   AddMap(result.map, &scene);
+  if (scenario_ && with_estimate) scene.overlay.hypotheses = result.hypotheses_max;
   return scene;
 }
 

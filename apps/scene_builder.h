@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 
 #include "apps/run_loop.h"
 #include "render/scene.h"
@@ -11,21 +12,27 @@ namespace irslam::app {
 
 class SceneBuilder {
  public:
-  // `world` as the simulation has it (sensors filled in). Computes the static part once.
-  explicit SceneBuilder(const worlds::World& world);
+  // `world` with its sensors filled in (as LoadWorld gives it); `estimator` "none" draws no
+  // estimate; `scenario` shows the live hypothesis count. Computes the static part once.
+  SceneBuilder(const worlds::World& world, std::string estimator, bool scenario);
 
   // The scene after the latest step of `view`. `speedup` is shown when set (videos).
   render::Scene Build(const StepView& view, std::optional<double> speedup) const;
 
-  // The scene of a finished run (no live simulation): final poses, paths and map.
-  render::Scene BuildFinal(const RunResult& result, const std::string& estimator) const;
+  // The scene of a finished run (no live simulation): final poses, paths and map; in
+  // scenario mode the overlay shows the run's largest hypothesis count.
+  render::Scene BuildFinal(const RunResult& result) const;
 
  private:
   void AddPaths(const std::vector<StepRecord>& steps, bool with_estimate,
                 render::Scene* scene) const;
   static void AddMap(const std::vector<slam::MapFeature>& map, render::Scene* scene);
+  // Time, errors and the estimated pose after the latest step.
+  static void AddLatest(const StepRecord& last, bool with_estimate, render::Scene* scene);
 
   worlds::World world_;
+  std::string estimator_;
+  bool scenario_;
   render::Scene base_;
 };
 

@@ -4,15 +4,22 @@ function(irslam_warnings target)
 endfunction()
 
 # Adds a gtest executable and registers its tests with CTest.
-#   irslam_test(NAME name SOURCES a.cc b.cc LIBS irslam::engine)
+#   irslam_test(NAME name SOURCES a.cc b.cc LIBS irslam::engine [LABELS target])
+# Tests labelled `target` check an acceptance target that is not met yet: `make test` leaves
+# them out (ctest -LE target), `make targets` runs them (README, "Open targets").
 include(GoogleTest)
 function(irslam_test)
-  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${T_NAME} PRIVATE
     IRSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     IRSLAM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   irslam_warnings(${T_NAME})
-  gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  if(T_LABELS)
+    gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS "${T_LABELS}")
+  else()
+    gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()

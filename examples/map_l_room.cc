@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
               m.slam->ate_rmse_m, m.odometry.ate_rmse_m, m.map.walls_found, m.map.walls_seen,
               m.map.corners_found, m.map.corners_type_correct);
   render::Renderer renderer;
-  render::WritePng(renderer.Render(app::SceneBuilder(world).BuildFinal(result, config.estimator)), out);
+  render::WritePng(renderer.Render(app::SceneBuilder(world, config.estimator, true).BuildFinal(result)), out);
   std::printf("wrote %s\n", out.c_str());
   return 0;
 }
