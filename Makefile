@@ -2,6 +2,7 @@
 #   make demo   install what is missing, build (Release, build/), run the default scenario into out/demo/
 #   make test   the same set-up, then the whole test suite
 JOBS ?= 2
+MAKEFLAGS += --no-print-directory
 BUILD ?= build
 DEMO_WORLD ?= worlds/rectangle.json
 
