@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "core/angle.h"
+
 namespace irslam::app {
 namespace {
 
@@ -46,6 +48,17 @@ const char* FeatureTypeName(slam::MapFeature::Type type) {
     case slam::MapFeature::Type::kConvexCorner: return "convex_corner";
   }
   return "unknown";
+}
+
+// The leading dim × dim block of a feature covariance (2 for walls, 3 for corners), rows.
+ordered_json CovarianceJson(const Eigen::Matrix3d& P, int dim) {
+  ordered_json rows = ordered_json::array();
+  for (int r = 0; r < dim; ++r) {
+    ordered_json row = ordered_json::array();
+    for (int c = 0; c < dim; ++c) row.push_back(Round(P(r, c), 12));
+    rows.push_back(row);
+  }
+  return rows;
 }
 
 void AppendNumber(std::string& line, double v) {
@@ -182,24 +195,17 @@ void WriteMapJson(const std::filesystem::path& path, const RunResult& result,
     ordered_json o;
     o["id"] = f.id;
     o["type"] = FeatureTypeName(f.type);
-    if (f.type == slam::MapFeature::Type::kWall) {
+    const bool wall = f.type == slam::MapFeature::Type::kWall;
+    if (wall) {
       o["r_m"] = Round(f.params[0]);
       o["phi_rad"] = Round(f.params[1]);
-      o["covariance"] = {{Round(f.covariance(0, 0), 12), Round(f.covariance(0, 1), 12)},
-                         {Round(f.covariance(1, 0), 12), Round(f.covariance(1, 1), 12)}};
-      o["extent_m"] = {Round(f.extent_min), Round(f.extent_max)};
     } else {
       o["x_m"] = Round(f.params[0]);
       o["y_m"] = Round(f.params[1]);
       o["phi_rad"] = Round(f.params[2]);
-      ordered_json cov = ordered_json::array();
-      for (int r = 0; r < 3; ++r) {
-        cov.push_back({Round(f.covariance(r, 0), 12), Round(f.covariance(r, 1), 12),
-                       Round(f.covariance(r, 2), 12)});
-      }
-      o["covariance"] = cov;
-      o["extent_m"] = {Round(f.extent_min), Round(f.extent_max)};
     }
+    o["covariance"] = CovarianceJson(f.covariance, wall ? 2 : 3);
+    o["extent_m"] = {Round(f.extent_min), Round(f.extent_max)};
     features.push_back(o);
   }
   j["features"] = features;
@@ -220,7 +226,7 @@ std::string SummaryLine(const RunMetrics& m) {
                   " | %s/%s ATE %.3f m, final heading %.2f deg, ANEES %.2f, walls %d/%d found "
                   "(%d spurious), corners %d/%d",
                   m.estimator.c_str(), m.association.c_str(), m.slam->ate_rmse_m,
-                  m.slam->final_heading_error_rad * 180.0 / 3.14159265358979323846,
+                  RadToDeg(m.slam->final_heading_error_rad),
                   m.slam->mean_nees_pose, m.map.walls_found, m.map.walls_seen, m.map.walls_spurious,
                   m.map.corners_found, m.map.corners_seen);
   }
