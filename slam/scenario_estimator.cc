@@ -49,23 +49,48 @@ EkfSlam MakeFilter(const EstimatorDef& def) {
                  def.start_covariance, def.scenario.max_incidence_rad);
 }
 
-// The line of a track's hit points by total least squares, and the points' spread along it.
+// The line of a track's hit points by total least squares, the points' spread along it, and
+// what the points say about the line's offset at a distance t along it. With each point's
+// normal noise σ_i = σ_rel z_i |n·u(β_i)| and weights w_i = 1/σ_i², the offset is known to
+//   var(t) = 1/Σw + (t − t̄)² / Σ w_i (t_i − t̄)²,   t̄ = Σ w_i t_i / Σw
+// (weighted regression of the offset on t; the clones' relative pose error is neglected).
 struct TrackLine {
   Eigen::Vector2d wall;
   double spread_m{0.0};
+  double weight_sum{0.0};     // Σw
+  double mean_along_m{0.0};   // t̄
+  double weight_tt{0.0};      // Σ w_i (t_i − t̄)²
+
+  double OffsetVariance(double along_m) const {
+    const double dt = along_m - mean_along_m;
+    return 1.0 / weight_sum + (weight_tt > 0.0 ? dt * dt / weight_tt
+                                               : std::numeric_limits<double>::infinity());
+  }
 };
+
+// Normal standard deviation of a hit at range z of a beam along β about a line with normal n.
+double NormalSigma(const SensorModel& sensor, double range_m, double beam_rad, Vec2 normal) {
+  const double floor_m = 1e-3;  // keeps a grazing beam's weight finite
+  return std::max(floor_m, sensor.noise_rel * range_m * std::abs(Dot(normal, UnitVector(beam_rad))));
+}
 
 std::optional<TrackLine> FitTrackLine(const EkfSlam& f, const WallTrack& t) {
   if (t.pending.samples.size() < 2) return std::nullopt;
   std::vector<Vec2> points;
+  std::vector<double> beams, ranges;
+  std::vector<const SensorModel*> sensors;
   Vec2 free_point{};
   for (const PendingWall::Sample& s : t.pending.samples) {
     const StateBlock* clone = f.Find(s.clone_id);
     if (clone == nullptr) return std::nullopt;
     const Eigen::Vector3d pose = f.mean().segment<3>(clone->offset);
     const SensorModel& sensor = f.robot().sensors[s.sensor];
+    const BeamRay ray = MakeBeamRay(pose, sensor);
     points.push_back(ComputeHitPoint(pose, sensor, s.range_m).point);
-    free_point += MakeBeamRay(pose, sensor).origin;
+    beams.push_back(ray.beam_rad);
+    ranges.push_back(s.range_m);
+    sensors.push_back(&sensor);
+    free_point += ray.origin;
   }
   free_point = free_point / static_cast<double>(points.size());
   TrackLine line;
@@ -74,13 +99,25 @@ std::optional<TrackLine> FitTrackLine(const EkfSlam& f, const WallTrack& t) {
   } catch (const std::invalid_argument&) {
     return std::nullopt;
   }
-  const Vec2 u = UnitVector(line.wall(1));
+  const Vec2 u = UnitVector(line.wall(1)), n = Perp(u);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const Vec2& p : points) {
-    lo = std::min(lo, Dot(u, p));
-    hi = std::max(hi, Dot(u, p));
+  double wt = 0.0;
+  std::vector<double> w(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double t_i = Dot(u, points[i]);
+    lo = std::min(lo, t_i);
+    hi = std::max(hi, t_i);
+    const double sigma = NormalSigma(*sensors[i], ranges[i], beams[i], n);
+    w[i] = 1.0 / (sigma * sigma);
+    line.weight_sum += w[i];
+    wt += w[i] * t_i;
   }
   line.spread_m = hi - lo;
+  line.mean_along_m = wt / line.weight_sum;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double dt = Dot(u, points[i]) - line.mean_along_m;
+    line.weight_tt += w[i] * dt * dt;
+  }
   return line;
 }
 
@@ -451,18 +488,26 @@ void ScenarioEstimator::HandleUnexplained(ScenarioBranch& branch, int sensor, do
   const ScenarioOptions& o = options_;
   EkfSlam& f = branch.filter;
   const SensorModel& model = f.robot().sensors[sensor];
-  const Vec2 p = ComputeHitPoint(f.mean().head<3>(), model, range_m).point;
+  const Eigen::Vector3d pose = f.mean().head<3>();
+  const Vec2 p = ComputeHitPoint(pose, model, range_m).point;
+  const double beam_rad = MakeBeamRay(pose, model).beam_rad;
   WallTrack* best = nullptr;
   double best_d = std::numeric_limits<double>::infinity();
   for (WallTrack& t : branch.tracks) {
     const std::optional<TrackLine> line = FitTrackLine(f, t);
     double d = 0.0;
     if (line && line->spread_m >= 0.5 * def_.wall_init.min_spread_m) {
-      d = std::abs(WallSignedDistance(line->wall, p));
-      if (d > o.track_line_gate_m) continue;
+      // Mahalanobis distance of the hit from the track's line (the line's offset uncertainty
+      // where the hit lies, plus the hit's own range noise along the normal).
+      const Vec2 u = UnitVector(line->wall(1));
+      const double sigma = NormalSigma(model, range_m, beam_rad, Perp(u));
+      const double dist = WallSignedDistance(line->wall, p);
+      d = dist * dist / (line->OffsetVariance(Dot(u, p)) + sigma * sigma);
+      if (d > o.track_line_gate_chi2) continue;
     } else {
-      d = Distance(p, t.last_hit);
-      if (d > o.track_point_gate_m) continue;
+      const double dist = Distance(p, t.last_hit);
+      if (dist > o.track_point_gate_m) continue;
+      d = 1e6 + dist;  // a line track that takes the hit beats any point track
     }
     if (d < best_d) {
       best_d = d;

@@ -61,7 +61,9 @@ struct ScenarioOptions {
                                      // robot heads to (a corner behind it was passed, not found)
 
   // Delayed-init tracks of unexplained beams.
-  double track_line_gate_m{0.04};    // a hit joins a fitted track within this of its line
+  double track_line_gate_chi2{6.63};  // a hit joins a fitted track when its squared distance
+                                      // from the line, over the line's offset variance there
+                                      // plus the hit's normal noise, is under χ²₁(0.99)
   double track_point_gate_m{0.20};   // ... or an unfitted track within this of its last hit
   double track_residual_p{0.99};     // TLS residual χ² test before a track becomes a wall
   int max_tracks{4};  // live tracks per branch; a new one retires the stalest (its pose
