@@ -149,7 +149,9 @@ bool BeamsSeeWall(const EkfSlam& f, const WallTrack& t, const Eigen::Vector2d& w
   return true;
 }
 
-// True when `wall` (extent [lo, hi] along it) lies on a line the map already has.
+// True when `wall` (extent [lo, hi] along it) lies on a line the map already has, within
+// that feature's observed extent plus the association margin. A collinear piece beyond it
+// (the wall behind a cabinet, on the far side of a door) is a wall of its own.
 bool DuplicatesMappedLine(const EkfSlam& f, const WallCandidate& candidate,
                           const ScenarioOptions& o) {
   const Eigen::Vector2d& wall = candidate.wall;
@@ -158,20 +160,33 @@ bool DuplicatesMappedLine(const EkfSlam& f, const WallCandidate& candidate,
       o.duplicate_angle_rad, o.duplicate_angle_sigmas * candidate.direction_sigma_rad);
   const Vec2 u = UnitVector(wall(1)), n = Perp(u);
   const Vec2 mid = wall(0) * n + 0.5 * (lo + hi) * u;
+  struct Piece {
+    Eigen::Vector2d line;
+    Vec2 a, b;  // observed end points
+  };
   for (const StateBlock& b : f.blocks()) {
-    std::vector<Eigen::Vector2d> lines;
+    std::vector<Piece> pieces;
     if (b.kind == StateKind::kWall) {
-      lines.push_back(f.mean().segment<2>(b.offset));
+      const Eigen::Vector2d l = f.mean().segment<2>(b.offset);
+      const Vec2 ul = UnitVector(l(1)), foot = l(0) * Perp(ul);
+      pieces.push_back({l, foot + b.extent_min_m * ul, foot + b.extent_max_m * ul});
     } else if (b.kind != StateKind::kPoseClone) {
       const Eigen::Vector3d c = f.mean().segment<3>(b.offset);
       const CornerType type =
           b.kind == StateKind::kConcaveCorner ? CornerType::kConcave : CornerType::kConvex;
-      lines.push_back(CornerSegmentWall(c, type, CornerSegment::kA));
-      lines.push_back(CornerSegmentWall(c, type, CornerSegment::kB));
+      const Vec2 cp{c(0), c(1)};
+      pieces.push_back({CornerSegmentWall(c, type, CornerSegment::kA), cp,
+                        cp + b.extent_min_m * UnitVector(c(2))});
+      pieces.push_back({CornerSegmentWall(c, type, CornerSegment::kB), cp,
+                        cp + b.extent_max_m * UnitVector(c(2) + 0.5 * kPi)});
     }
-    for (const Eigen::Vector2d& l : lines) {
-      if (std::abs(WrapAngle(l(1) - wall(1))) > max_angle_rad) continue;
-      if (std::abs(WallSignedDistance(l, mid)) <= o.duplicate_offset_m) return true;
+    for (const Piece& piece : pieces) {
+      if (std::abs(WrapAngle(piece.line(1) - wall(1))) > max_angle_rad) continue;
+      if (std::abs(WallSignedDistance(piece.line, mid)) > o.duplicate_offset_m) continue;
+      const double ta = Dot(u, piece.a), tb = Dot(u, piece.b);
+      if (hi >= std::min(ta, tb) - o.extent_margin_m && lo <= std::max(ta, tb) + o.extent_margin_m) {
+        return true;
+      }
     }
   }
   return false;
