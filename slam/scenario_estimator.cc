@@ -38,6 +38,7 @@ void Validate(const ScenarioOptions& o) {
           "ambiguity limits must be > 0");
   Require(o.track_residual_p > 0.0 && o.track_residual_p < 1.0, "track_residual_p in (0, 1)");
   Require(o.max_tracks >= 1, "max_tracks must be ≥ 1");
+  Require(o.track_min_spread_m >= 0.0, "track_min_spread_m must be ≥ 0");
 }
 
 EkfSlam MakeFilter(const EstimatorDef& def) {
@@ -211,6 +212,7 @@ struct Child {
 
 ScenarioEstimator::ScenarioEstimator(const EstimatorDef& def)
     : def_(def), options_(def.scenario) {
+  def_.wall_init.min_spread_m = std::max(def_.wall_init.min_spread_m, options_.track_min_spread_m);
   branches_.emplace_back(MakeFilter(def));
 }
 

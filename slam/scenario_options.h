@@ -65,6 +65,11 @@ struct ScenarioOptions {
                                       // from the line, over the line's offset variance there
                                       // plus the hit's normal noise, is under χ²₁(0.99)
   double track_point_gate_m{0.20};   // ... or an unfitted track within this of its last hit
+  double track_min_spread_m{0.25};  // a track's points must span this along its line before
+                                    // it becomes a wall (raises the delayed-init 0.08 m; an
+                                    // unlabelled sweep round a convex tip spans ~0.1–0.2 m
+                                    // and fits a diagonal wall no beam sees). Measured over
+                                    // furniture_room seeds 1–12: median ATE 6.2 → 5.0 cm.
   double track_residual_p{0.99};     // TLS residual χ² test before a track becomes a wall
   int max_tracks{4};  // live tracks per branch; a new one retires the stalest (its pose
                       // clones make every update of the branch dearer)
