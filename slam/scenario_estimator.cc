@@ -619,6 +619,8 @@ void ScenarioEstimator::Commit(ScenarioBranch& branch) {
   branch.decisions.clear();
   for (const auto& [track, wall] : branch.track_outcomes) track_outcome_[track] = wall;
   branch.track_outcomes.clear();
+  for (const ScenarioBranch::Absorbed& a : branch.walls_absorbed) absorbed_[a.wall_id] = a;
+  branch.walls_absorbed.clear();
 }
 
 void ScenarioEstimator::DropAmbiguousBeamAndReplay() {
@@ -666,16 +668,26 @@ std::vector<BeamDecision> ScenarioEstimator::decisions() const {
   out.insert(out.end(), best().decisions.begin(), best().decisions.end());
   std::map<int, int> outcome = track_outcome_;
   for (const auto& [track, wall] : best().track_outcomes) outcome[track] = wall;
+  std::map<int, ScenarioBranch::Absorbed> absorbed = absorbed_;
+  for (const ScenarioBranch::Absorbed& a : best().walls_absorbed) absorbed[a.wall_id] = a;
   for (BeamDecision& d : out) {
-    if (d.kind != BeamDecision::Kind::kNewWall) continue;
-    const auto it = outcome.find(d.feature_id);
-    if (it == outcome.end()) {
-      d.feature_id = -1;  // still pending
-    } else if (it->second < 0) {
-      d.kind = BeamDecision::Kind::kClutter;
-      d.feature_id = -1;
-    } else {
-      d.feature_id = it->second;
+    if (d.kind == BeamDecision::Kind::kNewWall) {
+      const auto it = outcome.find(d.feature_id);
+      if (it == outcome.end()) {
+        d.feature_id = -1;  // still pending
+      } else if (it->second < 0) {
+        d.kind = BeamDecision::Kind::kClutter;
+        d.feature_id = -1;
+      } else {
+        d.feature_id = it->second;
+      }
+    } else if (d.kind == BeamDecision::Kind::kKnownWall) {
+      const auto it = absorbed.find(d.feature_id);
+      if (it != absorbed.end()) {
+        d.kind = it->second.segment == CornerSegment::kA ? BeamDecision::Kind::kCornerA
+                                                         : BeamDecision::Kind::kCornerB;
+        d.feature_id = it->second.corner_id;
+      }
     }
   }
   return out;

@@ -63,7 +63,8 @@ class ScenarioEstimator final : public Estimator {
   // Per scan and valid beam, the committed decision, in scan order; the beams of the scans
   // still undecided are those of the best branch. New-wall points carry the wall's feature
   // id once it was initialised (−1 while pending); a track that never became a wall is
-  // reported as clutter.
+  // reported as clutter; beams on a wall that later became a corner's segment are reported
+  // on that segment.
   std::vector<BeamDecision> decisions() const;
   const ScenarioCounters& scenario_counters() const { return scenario_counters_; }
   const std::vector<ScenarioBranch>& branches() const { return branches_; }
@@ -103,6 +104,7 @@ class ScenarioEstimator final : public Estimator {
   std::int64_t next_scan_index_{0};
   std::vector<BeamDecision> committed_;
   std::map<int, int> track_outcome_;  // committed lineage: track id → wall id (−1 dropped)
+  std::map<int, ScenarioBranch::Absorbed> absorbed_;  // committed lineage: wall id → segment
   ScenarioCounters scenario_counters_;
   EstimatorCounters counters_;
 };

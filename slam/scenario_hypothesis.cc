@@ -174,6 +174,7 @@ int InitCorner(ScenarioBranch& branch, const BeamCandidate& c, int sensor, doubl
   const BeamObservation obs = f.PredictBeam(corner_id, new_segment, sensor, range_m);
   f.ExtendExtent(corner_id, new_segment, std::max(0.0, obs.along_m));
   f.RemoveState(c.wall_id);
+  branch.walls_absorbed.push_back({c.wall_id, corner_id, c.wall_segment});
   ++branch.corners_initialised;
   return corner_id;
 }

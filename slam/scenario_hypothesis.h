@@ -57,6 +57,14 @@ struct ScenarioBranch {
   std::vector<BeamDecision> decisions;  // since the last commit
   // Outcomes of tracks since the last commit: (track id, wall feature id or −1 if dropped).
   std::vector<std::pair<int, int>> track_outcomes;
+  // Walls that became a segment of a new corner since the last commit (the wall left the
+  // state; beams decided on it are now beams on that segment).
+  struct Absorbed {
+    int wall_id;
+    int corner_id;
+    CornerSegment segment;
+  };
+  std::vector<Absorbed> walls_absorbed;
   int walls_initialised{0};
   int corners_initialised{0};
 

@@ -211,11 +211,22 @@ TEST_P(ScenarioSeededTest, ConcaveCornerApproachedAlongWallIsCommittedConcave) {
   EXPECT_NEAR(WrapAngle(corner->params(2) - 0.5 * kPi), 0.0, DegToRad(3.0));
   // The wall became segment B and left the state; the beams on x = 2 go to segment A.
   EXPECT_EQ(CountType(map, MapFeature::Type::kWall), 0);
-  int on_a = 0;
+  int on_a = 0, on_b = 0;
   for (const BeamDecision& d : est.decisions()) {
     on_a += d.kind == BeamDecision::Kind::kCornerA && d.feature_id == corner->id;
+    on_b += d.kind == BeamDecision::Kind::kCornerB && d.feature_id == corner->id;
+    // No decision names a feature that left the state: the beams once decided on the wall
+    // y = 0 are reported on the segment it became.
+    if (d.kind == BeamDecision::Kind::kKnownWall || d.kind == BeamDecision::Kind::kCornerA ||
+        d.kind == BeamDecision::Kind::kCornerB) {
+      EXPECT_EQ(d.feature_id, corner->id) << "scan " << d.scan << " sensor " << d.sensor;
+    }
   }
   EXPECT_GE(on_a, 100);
+  // 1.6 m along y = 0 is 160 scans, 320 beams; the wall needs ≥ 0.25 m of spread (≤ 0.5 m
+  // of travel with the side beam alone) before it is mapped, the front beam meets x = 2 in
+  // the last ≈ 0.4 m: at least 2·(1.6 − 0.5 − 0.4)·100 = 140 beams lie on B, most far more.
+  EXPECT_GE(on_b, 140);
 }
 
 TEST_P(ScenarioSeededTest, ConvexCornerApproachedAlongWallIsCommittedConvex) {
