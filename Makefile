@@ -6,7 +6,7 @@ MAKEFLAGS += --no-print-directory
 BUILD ?= build
 DEMO_WORLD ?= worlds/rectangle.json
 
-.PHONY: setup configure build demo test targets bench docs clean
+.PHONY: setup configure build demo test bench docs clean
 
 setup:
 	@bash scripts/setup.sh
@@ -24,10 +24,6 @@ demo: build
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS) -LE target
-
-# Acceptance checks of targets not met yet (README, "Open targets"); expected to fail.
-targets: build
-	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS) -L target
 
 bench: build
 	@bash scripts/bench.sh $(BUILD)

@@ -1,7 +1,6 @@
 # Physics-plus-SLAM loop tests of scenario based data association (issue 5): its acceptance
-# targets, not all met yet (the L-room's ATE is 2.4× the oracle's, the target 2×), so they run
-# under `make targets`, not `make test`.
+# checks on seed 1 (about 1 s for all three rooms, so they run with `make test`). The spread
+# over seeds 1–12 is measured by scripts/scenario_vs_oracle.py (README, "Scenario SLAM").
 irslam_test(NAME scenario_loop_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/scenario_loop_test.cc
-  LIBS irslam::app
-  LABELS target)
+  LIBS irslam::app)
