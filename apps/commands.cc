@@ -26,6 +26,8 @@ void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
   sub->add_option("--wheel-tolerance", o.wheel_tolerance,
                   "Relative sigma of each wheel's true radius, drawn per run (unknown to the estimator)")
       ->check(CLI::Range(0.0, 0.05))->capture_default_str();
+  sub->add_flag("--model-spot", o.model_spot,
+                "The estimator models the IR spot (nearest of its fan of rays) instead of one ray");
   sub->add_option("--odometry-noise", o.odometry_noise,
                   "Estimator odometry noise a_u,b_u (sigma_u = a_u*|u| + b_u counts); default: calibrated")
       ->expected(2)->delimiter(',')->check(CLI::NonNegativeNumber);

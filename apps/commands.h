@@ -22,6 +22,7 @@ struct RunOptions {
   std::string estimator{"none"};
   std::string association{"oracle"};
   double wheel_tolerance{0.001};
+  bool model_spot{false};
   std::vector<double> odometry_noise;  // {a_u, b_u}; empty ⇒ the calibrated constants
   std::string out_dir{"out/run"};
   std::string png_path;

@@ -89,6 +89,7 @@ RunConfig MakeRunConfig(const RunOptions& o) {
   config.estimator = o.estimator;
   config.association = o.association;
   config.wheel_radius_tolerance_rel = o.wheel_tolerance;
+  config.model_spot = o.model_spot;
   if (o.odometry_noise.size() == 2) config.odometry_noise = {o.odometry_noise[0], o.odometry_noise[1]};
   return config;
 }

@@ -41,6 +41,10 @@ slam::EstimatorDef MakeEstimatorDef(const worlds::World& world, const RunConfig&
     m.min_range_m = s.min_range_m;
     m.max_range_m = s.max_range_m;
     m.noise_rel = s.noise_rel;
+    if (config.model_spot) {  // the spot's width is on the sensor's datasheet
+      m.fan_rays = s.fan_rays;
+      m.fan_aperture_rad = s.fan_aperture_rad;
+    }
     def.robot.sensors.push_back(m);
   }
   def.start = world.start;

@@ -42,6 +42,14 @@ struct RunConfig {
   // The estimator's odometry noise σ_u = a_u·|u| + b_u (counts); defaults to the values
   // re-derived by `irslam calibrate-odometry` (apps/odometry_calibration.h).
   slam::OdometryNoise odometry_noise{kCalibratedOdometryNoise};
+  // The estimator's range model: one ray along the beam (false), or the sensor's spot, the
+  // nearest of its fan of rays (true; the simulated sensor reads that). The spot model makes
+  // the map consistent — corner NEES at 600 s over seeds 1–12, 3 expected: rectangle
+  // 5.7 → 1.9, L-room 5.2 → 2.7 with the oracle — but then the pose is conservative (FEJ
+  // oracle ANEES 1.97 over ConsistencyTest's 50 runs, under the band [2.36, 3.72]): the
+  // calibrated odometry noise also covers each run's unmodelled wheel-radius bias, and the
+  // one-ray model's bias had hidden that. Off by default until the bias is estimated.
+  bool model_spot{false};
   engine::ControllerDef controller{};
   std::string estimator{"none"};     // none | ekf | fej
   std::string association{"oracle"};  // oracle | scenario

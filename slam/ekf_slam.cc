@@ -90,6 +90,41 @@ RangePrediction PredictRange(const Eigen::Vector3d& pose, const StateBlock& bloc
                             max_incidence_rad);
 }
 
+// The sensor as one ray of its spot: ray k's heading, a single ray.
+SensorModel SingleRay(const SensorModel& sensor, int k) {
+  SensorModel ray = sensor;
+  ray.robot_from_sensor.theta_rad += sensor.RayOffsetRad(k);
+  ray.fan_rays = 1;
+  ray.fan_aperture_rad = 0.0;
+  return ray;
+}
+
+// The spot's reading on one feature: the nearest valid ray hit (SPEC §4), `ray` its index.
+// With one ray this is PredictRange itself.
+RangePrediction PredictSpotRange(const Eigen::Vector3d& pose, const StateBlock& block,
+                                 const Eigen::Vector3d& feature, CornerSegment segment,
+                                 const SensorModel& sensor, double max_incidence_rad, int& ray) {
+  ray = 0;
+  if (sensor.fan_rays <= 1) {
+    return PredictRange(pose, block, feature, segment, sensor, max_incidence_rad);
+  }
+  RangePrediction best;
+  bool found = false;
+  for (int k = 0; k < sensor.fan_rays; ++k) {
+    const RangePrediction p =
+        PredictRange(pose, block, feature, segment, SingleRay(sensor, k), max_incidence_rad);
+    if (!p.valid) continue;
+    if (!found || p.range_m < best.range_m) {
+      best = p;
+      ray = k;
+      found = true;
+    }
+  }
+  if (found) return best;
+  ray = sensor.fan_rays / 2;  // no ray valid: the central ray's (invalid) prediction
+  return PredictRange(pose, block, feature, segment, SingleRay(sensor, ray), max_incidence_rad);
+}
+
 }  // namespace
 
 BeamObservation EkfSlam::PredictBeam(int feature_id, CornerSegment segment, int sensor,
@@ -104,8 +139,9 @@ BeamObservation EkfSlam::PredictBeam(int feature_id, CornerSegment segment, int 
   Eigen::Vector3d feature = Eigen::Vector3d::Zero();
   feature.head(block->dim) = x_.segment(block->offset, block->dim);
   const Eigen::Vector3d pose = x_.head<3>();
+  int ray = 0;
   const RangePrediction latest =
-      PredictRange(pose, *block, feature, segment, model, max_incidence_rad_);
+      PredictSpotRange(pose, *block, feature, segment, model, max_incidence_rad_, ray);
 
   BeamObservation obs;
   obs.feature_id = feature_id;
@@ -121,8 +157,10 @@ BeamObservation EkfSlam::PredictBeam(int feature_id, CornerSegment segment, int 
   obs.feature_offset = block->offset;
   obs.feature_dim = block->dim;
   if (mode_ == JacobianMode::kFej) {
+    // The same ray as the prediction's, linearised at the first estimates.
     const RangePrediction first = PredictRange(pose_prior_, *block, block->first_estimate,
-                                               segment, model, max_incidence_rad_);
+                                               segment, SingleRay(model, ray),
+                                               max_incidence_rad_);
     obs.H_pose = first.H_pose;
     obs.H_feature = first.H_feature;
   } else {
@@ -187,6 +225,21 @@ void EkfSlam::ApplyUpdate(std::span<const BeamObservation> beams) {
   const Eigen::MatrixXd K = S.ldlt().solve(M.transpose()).transpose();  // M S⁻¹
   x_.noalias() += K * nu;
   // Joseph form (I − KH) P (I − KH)ᵀ + K R Kᵀ = P − K Mᵀ − M Kᵀ + K S Kᵀ.
+  const Eigen::MatrixXd KS_minus_M = K * S - M;
+  P_.noalias() += KS_minus_M * K.transpose();
+  P_.noalias() -= K * M.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  WrapAngles();
+}
+
+void EkfSlam::ApplyLinearUpdate(const Eigen::MatrixXd& H, const Eigen::VectorXd& nu,
+                                const Eigen::MatrixXd& R) {
+  assert(H.cols() == state_size() && H.rows() == nu.size() && R.rows() == nu.size());
+  const Eigen::MatrixXd M = P_ * H.transpose();  // P Hᵀ
+  Eigen::MatrixXd S = H * M + R;
+  S = 0.5 * (S + S.transpose()).eval();
+  const Eigen::MatrixXd K = S.ldlt().solve(M.transpose()).transpose();
+  x_.noalias() += K * nu;
   const Eigen::MatrixXd KS_minus_M = K * S - M;
   P_.noalias() += KS_minus_M * K.transpose();
   P_.noalias() -= K * M.transpose();

@@ -88,6 +88,10 @@ class EkfSlam {
   double MahalanobisSquared(std::span<const BeamObservation> beams) const;
   // Joint update with all beams (all must be valid).
   void ApplyUpdate(std::span<const BeamObservation> beams);
+  // Update with a dense Jacobian H (m × state_size()), residual ν = z − h(x̂) and noise R
+  // (m × m), Joseph form: e.g. a constraint between features (R ≈ 0: two map lines are one).
+  void ApplyLinearUpdate(const Eigen::MatrixXd& H, const Eigen::VectorXd& nu,
+                         const Eigen::MatrixXd& R);
 
   // Appends a copy of the current robot pose (stochastic cloning); returns its id.
   int AddPoseClone();

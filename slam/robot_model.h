@@ -17,6 +17,18 @@ struct SensorModel {
   double min_range_m{0.10};   // below this the real sensor's output is ambiguous
   double max_range_m{0.80};   // no return beyond this
   double noise_rel{0.10};     // σ = noise_rel · distance
+  // The spot (SPEC §4): the reading is the nearest hit of `fan_rays` rays spread evenly over
+  // `fan_aperture_rad` around the beam heading. On a line hit at incidence α the nearest ray
+  // is the one closest to the normal, so a wide spot reads short: by 1 − cos α / cos(α − a/2)
+  // ≈ 3 % at 45° for the default 4°, a third of σ and the same sign every time. 1 ray: a
+  // single ray along ψ (the synthetic tests' sensor).
+  int fan_rays{1};
+  double fan_aperture_rad{0.0};
+
+  // Heading offset of ray k (0 … fan_rays − 1) from ψ.
+  double RayOffsetRad(int k) const {
+    return fan_rays > 1 ? fan_aperture_rad * (static_cast<double>(k) / (fan_rays - 1) - 0.5) : 0.0;
+  }
 };
 
 // The SPEC §4 default mounts on the rim (radius 0.17 m), right side, for right-hand wall

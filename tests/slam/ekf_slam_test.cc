@@ -297,5 +297,28 @@ TEST(EkfSlamTest, CovarianceStaysSymmetricPositiveSemiDefiniteOverAnHour) {
   EXPECT_GT(oracle.counters().walls_initialised + oracle.counters().corners_initialised, 3);
 }
 
+// The spot model (SensorModel::fan_rays): on a wall the reading is the nearest ray's, the
+// one closest to the normal. A sensor at the robot centre looking −45° at the floor y = 0
+// from 0.30 m: one ray reads 0.30 / cos 45°; 5 rays over 4° read 0.30 / cos 43°.
+TEST(EkfSlamTest, SpotModelPredictsTheNearestRayOfTheFan) {
+  for (const int rays : {1, 5}) {
+    RobotModel robot;
+    SensorModel sensor;
+    sensor.robot_from_sensor = Pose2{0.0, 0.0, DegToRad(-45.0)};
+    sensor.fan_rays = rays;
+    sensor.fan_aperture_rad = DegToRad(4.0);
+    robot.sensors = {sensor};
+    EkfSlam f(robot, OdometryNoise{}, JacobianMode::kStandard, Pose2{0.0, 0.30, 0.0},
+              Eigen::Matrix3d(Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal()));
+    const int wall = f.AddFeature(StateKind::kWall, Eigen::Vector2d(0.0, 0.0),
+                                  Eigen::MatrixXd::Zero(2, 3), Eigen::Matrix2d::Identity() * 1e-4);
+    const BeamObservation obs = f.PredictBeam(wall, CornerSegment::kA, 0, 0.4);
+    const double incidence_deg = rays == 1 ? 45.0 : 43.0;
+    EXPECT_NEAR(obs.predicted_m, 0.30 / std::cos(DegToRad(incidence_deg)), 1e-12) << rays;
+    // The Jacobian is the chosen ray's: ∂z/∂y_r = 1 / cos(incidence) (farther from the floor).
+    EXPECT_NEAR(obs.H_pose(1), 1.0 / std::cos(DegToRad(incidence_deg)), 1e-9) << rays;
+  }
+}
+
 }  // namespace
 }  // namespace irslam::slam
