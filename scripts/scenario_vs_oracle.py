@@ -11,6 +11,7 @@ quotes comes from
 
 Usage: scenario_vs_oracle.py [--irslam build/apps/irslam] [--worlds rectangle,l_room,...]
                              [--seeds 1-12] [--duration 600] [--jobs 2] [--out DIR]
+                             [--run-args ARG ...]
 """
 
 import argparse
@@ -39,7 +40,7 @@ def run_one(args, world, seed, association, out_root):
     out = os.path.join(out_root, f"{world}_{association}_{seed}")
     cmd = [args.irslam, "run", os.path.join(args.world_dir, world + ".json"),
            "--seed", str(seed), "--duration", str(args.duration), "--estimator", "fej",
-           "--association", association, "--out", out, "--overwrite", "-q"]
+           "--association", association, "--out", out, "--overwrite", "-q"] + args.run_args
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed ({done.returncode}): {done.stderr.strip()}")
@@ -57,6 +58,8 @@ def main():
     p.add_argument("--duration", type=float, default=600.0)
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--out", default=None, help="keep the runs here (default: a temp dir)")
+    p.add_argument("--run-args", nargs=argparse.REMAINDER, default=[],
+                   help="passed on to every `irslam run` (e.g. --run-args --model-spot)")
     args = p.parse_args()
     if not os.access(args.irslam, os.X_OK):
         print(f"scenario_vs_oracle: {args.irslam}: not an executable (run `make build`)",

@@ -39,6 +39,9 @@ void Validate(const ScenarioOptions& o) {
   Require(o.track_residual_p > 0.0 && o.track_residual_p < 1.0, "track_residual_p in (0, 1)");
   Require(o.max_tracks >= 1, "max_tracks must be ≥ 1");
   Require(o.track_min_spread_m >= 0.0, "track_min_spread_m must be ≥ 0");
+  Require(o.track_line_gate_chi2 > 0.0, "track_line_gate_chi2 must be > 0");
+  Require(o.extend_extent_max_nis > 0.0, "extend_extent_max_nis must be > 0");
+  Require(o.chain_min_length_m >= 0.0, "chain_min_length_m must be ≥ 0");
 }
 
 EkfSlam MakeFilter(const EstimatorDef& def) {
@@ -122,19 +125,23 @@ std::optional<TrackLine> FitTrackLine(const EkfSlam& f, const WallTrack& t) {
   return line;
 }
 
-// Σ (d_i / σ_i)² of the hit points about the track's line, σ_i = noise_rel · z_i.
-double TrackResidualChi2(const EkfSlam& f, const WallTrack& t, const Eigen::Vector2d& wall) {
-  double chi2 = 0.0;
+// (d_i / σ_i)² of each hit point about the track's line, σ_i the range noise projected on
+// the line's normal (NormalSigma): the samples' range-space residuals, since a hit d off the
+// line at incidence α is d / cos α off in range.
+std::vector<double> TrackResiduals(const EkfSlam& f, const WallTrack& t,
+                                   const Eigen::Vector2d& wall) {
+  const Vec2 n = Perp(UnitVector(wall(1)));
+  std::vector<double> out;
   for (const PendingWall::Sample& s : t.pending.samples) {
     const StateBlock* clone = f.Find(s.clone_id);
     const Eigen::Vector3d pose = f.mean().segment<3>(clone->offset);
     const SensorModel& sensor = f.robot().sensors[s.sensor];
     const Vec2 p = ComputeHitPoint(pose, sensor, s.range_m).point;
-    const double sigma = sensor.noise_rel * s.range_m;
+    const double sigma = NormalSigma(sensor, s.range_m, MakeBeamRay(pose, sensor).beam_rad, n);
     const double d = WallSignedDistance(wall, p);
-    chi2 += d * d / (sigma * sigma);
+    out.push_back(d * d / (sigma * sigma));
   }
-  return chi2;
+  return out;
 }
 
 // True when every sample's beam meets `wall` at a valid incidence from its free side.
@@ -150,47 +157,13 @@ bool BeamsSeeWall(const EkfSlam& f, const WallTrack& t, const Eigen::Vector2d& w
   return true;
 }
 
-// True when `wall` (extent [lo, hi] along it) lies on a line the map already has, within
-// that feature's observed extent plus the association margin. A collinear piece beyond it
-// (the wall behind a cabinet, on the far side of a door) is a wall of its own.
+// True when the track's wall duplicates a mapped line (MappedLineCovers): it is not new.
 bool DuplicatesMappedLine(const EkfSlam& f, const WallCandidate& candidate,
                           const ScenarioOptions& o) {
-  const Eigen::Vector2d& wall = candidate.wall;
-  const double lo = candidate.extent_min_m, hi = candidate.extent_max_m;
   const double max_angle_rad = std::max(
       o.duplicate_angle_rad, o.duplicate_angle_sigmas * candidate.direction_sigma_rad);
-  const Vec2 u = UnitVector(wall(1)), n = Perp(u);
-  const Vec2 mid = wall(0) * n + 0.5 * (lo + hi) * u;
-  struct Piece {
-    Eigen::Vector2d line;
-    Vec2 a, b;  // observed end points
-  };
-  for (const StateBlock& b : f.blocks()) {
-    std::vector<Piece> pieces;
-    if (b.kind == StateKind::kWall) {
-      const Eigen::Vector2d l = f.mean().segment<2>(b.offset);
-      const Vec2 ul = UnitVector(l(1)), foot = l(0) * Perp(ul);
-      pieces.push_back({l, foot + b.extent_min_m * ul, foot + b.extent_max_m * ul});
-    } else if (b.kind != StateKind::kPoseClone) {
-      const Eigen::Vector3d c = f.mean().segment<3>(b.offset);
-      const CornerType type =
-          b.kind == StateKind::kConcaveCorner ? CornerType::kConcave : CornerType::kConvex;
-      const Vec2 cp{c(0), c(1)};
-      pieces.push_back({CornerSegmentWall(c, type, CornerSegment::kA), cp,
-                        cp + b.extent_min_m * UnitVector(c(2))});
-      pieces.push_back({CornerSegmentWall(c, type, CornerSegment::kB), cp,
-                        cp + b.extent_max_m * UnitVector(c(2) + 0.5 * kPi)});
-    }
-    for (const Piece& piece : pieces) {
-      if (std::abs(WrapAngle(piece.line(1) - wall(1))) > max_angle_rad) continue;
-      if (std::abs(WallSignedDistance(piece.line, mid)) > o.duplicate_offset_m) continue;
-      const double ta = Dot(u, piece.a), tb = Dot(u, piece.b);
-      if (hi >= std::min(ta, tb) - o.extent_margin_m && lo <= std::max(ta, tb) + o.extent_margin_m) {
-        return true;
-      }
-    }
-  }
-  return false;
+  return MappedLineCovers(f, candidate.wall, candidate.extent_min_m, candidate.extent_max_m,
+                          max_angle_rad, o);
 }
 
 BeamDecision::Kind KnownKind(const BeamObservation& obs, const EkfSlam& f) {
@@ -444,14 +417,23 @@ void ScenarioEstimator::ProcessScan(const std::vector<RangeReading>& scan,
     nb.log_likelihood = child.score;
     nb.nis_window = child.nis_window;
     std::vector<BeamObservation> known;
+    std::vector<double> known_nis;
     for (std::size_t k = 0; k < beams.size(); ++k) {
       const BeamCandidate& c = cands[k][child.choice[k]];
-      if (c.kind == BeamCandidate::Kind::kKnown) known.push_back(c.obs);
+      if (c.kind == BeamCandidate::Kind::kKnown) {
+        known.push_back(c.obs);
+        known_nis.push_back(c.nis);
+      }
     }
     if (!known.empty()) {
       nb.filter.ApplyUpdate(known);
-      for (const BeamObservation& obs : known) {
-        nb.filter.ExtendExtent(obs.feature_id, obs.segment, obs.along_m);
+      for (std::size_t j = 0; j < known.size(); ++j) {
+        // The extent records where a feature surely was seen: a beam that fits it only
+        // loosely (often the next wall's, past the end) updates the state but does not
+        // widen it, nor does any beam a closed segment.
+        if (known_nis[j] > o.extend_extent_max_nis) continue;
+        if (nb.closed_segments.contains({known[j].feature_id, known[j].segment})) continue;
+        nb.filter.ExtendExtent(known[j].feature_id, known[j].segment, known[j].along_m);
       }
     }
     int scan_clone_id = -1;
@@ -473,6 +455,7 @@ void ScenarioEstimator::ProcessScan(const std::vector<RangeReading>& scan,
       }
     }
     MaintainTracks(nb);
+    FuseCoincidentLines(nb, o);
     ++scenario_counters_.branches_materialised;
     bool merged = false;
     for (const ScenarioBranch& better : next) {
@@ -583,9 +566,13 @@ void ScenarioEstimator::MaintainTracks(ScenarioBranch& branch) {
       continue;
     }
     // The points must scatter about the line as the sensor noise says, else the oldest
-    // (a previous wall's, or clutter) leaves the window.
+    // (a previous wall's, or clutter) leaves the window. (Dropping the worst-fitting point
+    // instead, or also gating each point alone, was measured worse: furniture room, seeds
+    // 1–12, 9 → 6–8 of 12 seeds meeting every bound.)
     const int dof = static_cast<int>(p.samples.size()) - 2;
-    const double chi2 = TrackResidualChi2(f, *it, candidate->wall);
+    const std::vector<double> residuals = TrackResiduals(f, *it, candidate->wall);
+    double chi2 = 0.0;
+    for (double r : residuals) chi2 += r;
     if (chi2 > ChiSquareQuantile(o.track_residual_p, dof)) {
       p.samples.erase(p.samples.begin());
       ++it;

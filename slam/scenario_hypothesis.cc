@@ -21,14 +21,15 @@ namespace {
 bool IsMapFeature(const StateBlock& b) { return b.kind != StateKind::kPoseClone; }
 
 // Hit `along_m` inside the observed extent of `b` (segment for corners) widened by margins.
-bool WithinExtent(const StateBlock& b, CornerSegment segment, double along_m,
+bool WithinExtent(const StateBlock& b, CornerSegment segment, double along_m, bool closed,
                   const ScenarioOptions& o) {
   if (b.kind == StateKind::kWall) {
     return along_m >= b.extent_min_m - o.extent_margin_m &&
            along_m <= b.extent_max_m + o.extent_margin_m;
   }
   const double extent = segment == CornerSegment::kA ? b.extent_min_m : b.extent_max_m;
-  return along_m >= -o.corner_tip_margin_m && along_m <= extent + o.extent_margin_m;
+  return along_m >= -o.corner_tip_margin_m &&
+         along_m <= extent + (closed ? o.corner_tip_margin_m : o.extent_margin_m);
 }
 
 bool WellInsideExtent(const StateBlock& b, CornerSegment segment, double along_m,
@@ -64,38 +65,68 @@ std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int
     if (c.nis > o.gate_one_beam_chi2) continue;
     out.push_back(c);
   }
-  // New corners from stand-alone walls.
+  // New corners at the open end of a known line: a stand-alone wall (either end, the one the
+  // robot heads to) or a corner segment not yet closed (its far end from the corner point).
   const SensorModel& model = f.robot().sensors[sensor];
   const Eigen::Vector3d pose = f.mean().head<3>();
   const Vec2 p = ComputeHitPoint(pose, model, range_m).point;
+  const double min_offset_m =
+      std::max(o.corner_min_offset_m, o.corner_min_offset_sigmas * model.noise_rel * range_m);
+  struct OpenLine {
+    Eigen::Vector2d wall;  // the known line W, canonical (free side on the left)
+    bool at_max_end;       // the open end lies along +u(φ_w)
+    double end_m;          // where it ends: s along u(φ_w)
+    int feature_id;
+    bool from_corner;
+    CornerSegment segment;
+  };
+  std::vector<OpenLine> lines;
   for (const StateBlock& b : f.blocks()) {
-    if (b.kind != StateKind::kWall) continue;
-    const Eigen::Vector2d wall = f.mean().segment<2>(b.offset);
-    const double offset_m = WallSignedDistance(wall, p);
-    const double min_offset_m =
-        std::max(o.corner_min_offset_m, o.corner_min_offset_sigmas * model.noise_rel * range_m);
-    if (std::abs(offset_m) < min_offset_m || std::abs(offset_m) > o.corner_max_offset_m) continue;
-    const double s_c = Dot(UnitVector(wall(1)), p);
-    // The corner ends W where W's direction leads (W comes in) when the robot heads along W.
-    const bool at_max_end = std::cos(pose(2) - wall(1)) > 0.0;
-    if (at_max_end) {
-      if (s_c < b.extent_max_m - o.corner_inside_m || s_c > b.extent_max_m + o.corner_ahead_m) {
-        continue;
+    if (b.kind == StateKind::kWall) {
+      const Eigen::Vector2d wall = f.mean().segment<2>(b.offset);
+      // The corner ends W where W's direction leads (W comes in) when the robot heads along W.
+      const bool at_max_end = std::cos(pose(2) - wall(1)) > 0.0;
+      lines.push_back({wall, at_max_end, at_max_end ? b.extent_max_m : b.extent_min_m, b.id,
+                       false, CornerSegment::kA});
+    } else if (b.kind != StateKind::kPoseClone && o.chain_corners) {
+      const Eigen::Vector3d corner = f.mean().segment<3>(b.offset);
+      const CornerType type =
+          b.kind == StateKind::kConcaveCorner ? CornerType::kConcave : CornerType::kConvex;
+      for (CornerSegment seg : {CornerSegment::kA, CornerSegment::kB}) {
+        if (branch.closed_segments.contains({b.id, seg})) continue;
+        // The segment runs from c along d; the robot must head along d, to its open end.
+        const double d_rad = seg == CornerSegment::kA ? corner(2) : corner(2) + 0.5 * kPi;
+        if (std::cos(pose(2) - d_rad) <= 0.0) continue;
+        const Eigen::Vector2d wall = CornerSegmentWall(corner, type, seg);
+        const Vec2 u = UnitVector(wall(1));
+        const bool at_max_end = Dot(u, UnitVector(d_rad)) > 0.0;
+        const double extent = seg == CornerSegment::kA ? b.extent_min_m : b.extent_max_m;
+        const Vec2 end = Vec2{corner(0), corner(1)} + extent * UnitVector(d_rad);
+        lines.push_back({wall, at_max_end, Dot(u, end), b.id, true, seg});
       }
-    } else if (s_c > b.extent_min_m + o.corner_inside_m ||
-               s_c < b.extent_min_m - o.corner_ahead_m) {
+    }
+  }
+  for (const OpenLine& line : lines) {
+    const double offset_m = WallSignedDistance(line.wall, p);
+    if (std::abs(offset_m) < min_offset_m || std::abs(offset_m) > o.corner_max_offset_m) continue;
+    const double s_c = Dot(UnitVector(line.wall(1)), p);
+    if (line.at_max_end) {
+      if (s_c < line.end_m - o.corner_inside_m || s_c > line.end_m + o.corner_ahead_m) continue;
+    } else if (s_c > line.end_m + o.corner_inside_m || s_c < line.end_m - o.corner_ahead_m) {
       continue;
     }
     BeamCandidate c;
     c.kind = BeamCandidate::Kind::kNewCorner;
-    c.wall_id = b.id;
+    c.wall_id = line.feature_id;
+    c.from_corner = line.from_corner;
+    c.source_segment = line.segment;
     c.corner_type = offset_m > 0.0 ? CornerType::kConcave : CornerType::kConvex;
     // Concave: incoming wall = B, outgoing = A; convex: incoming = A, outgoing = B.
     const bool concave = c.corner_type == CornerType::kConcave;
-    c.wall_segment = (at_max_end == concave) ? CornerSegment::kB : CornerSegment::kA;
+    c.wall_segment = (line.at_max_end == concave) ? CornerSegment::kB : CornerSegment::kA;
     // The robot must be on the corner's free side: a concave corner's free quadrant holds
     // the sensor, a convex corner's solid quadrant does not.
-    const CornerInit init = InitCornerFromWall(wall, p, c.corner_type, c.wall_segment);
+    const CornerInit init = InitCornerFromWall(line.wall, p, c.corner_type, c.wall_segment);
     const BeamRay ray = MakeBeamRay(pose, model);
     const Vec2 rel = ray.origin - Vec2{init.corner(0), init.corner(1)};
     const double a = Dot(UnitVector(init.corner(2)), rel);
@@ -103,6 +134,28 @@ std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int
     if (Norm(rel) > o.corner_max_distance_m) continue;
     const bool inside = a > 0.0 && bq > 0.0;
     if (inside != concave) continue;
+    // A chained corner this close to the corner it chains from would make a wall shorter
+    // than any the robot can follow: right-angle corners stepping along a slanted wall.
+    if (line.from_corner) {
+      const Eigen::Vector3d source = f.value(line.feature_id);
+      if (Distance(Vec2{source(0), source(1)}, Vec2{init.corner(0), init.corner(1)}) <
+          o.chain_min_length_m) {
+        continue;
+      }
+    }
+    // A corner whose new segment lies on a line the map already has near it (the chain came
+    // round the room to where it began) is not new: that line's feature explains the beam
+    // once its extent reaches it, and the loop closes on it rather than on a duplicate.
+    const CornerSegment new_segment =
+        c.wall_segment == CornerSegment::kA ? CornerSegment::kB : CornerSegment::kA;
+    const Eigen::Vector2d new_line = CornerSegmentWall(init.corner, c.corner_type, new_segment);
+    const Vec2 corner_point{init.corner(0), init.corner(1)};
+    const double t_c = Dot(UnitVector(new_line(1)), corner_point);
+    const double t_p = Dot(UnitVector(new_line(1)), p);
+    if (MappedLineCovers(f, new_line, std::min(t_c, t_p), std::max(t_c, t_p),
+                         o.duplicate_angle_rad, o, c.wall_id)) {
+      continue;
+    }
     out.push_back(c);
   }
   out.push_back(BeamCandidate{});  // unexplained
@@ -129,7 +182,8 @@ std::vector<PredictedHit> PredictHits(const ScenarioBranch& branch, int sensor,
       if (std::abs(WallSignedDistance(line, origin)) > model.max_range_m) continue;
       PredictedHit h;
       h.obs = f.PredictBeam(b.id, segment, sensor, 0.0);
-      if (!h.obs.valid || !WithinExtent(b, segment, h.obs.along_m, o)) continue;
+      const bool closed = branch.closed_segments.contains({b.id, segment});
+      if (!h.obs.valid || !WithinExtent(b, segment, h.obs.along_m, closed, o)) continue;
       h.S = f.InnovationCovariance(std::span(&h.obs, 1))(0, 0);
       h.in_range = h.obs.predicted_m >= model.min_range_m &&
                    h.obs.predicted_m <= model.max_range_m - o.missed_range_margin_m;
@@ -142,19 +196,38 @@ std::vector<PredictedHit> PredictHits(const ScenarioBranch& branch, int sensor,
 
 int InitCorner(ScenarioBranch& branch, const BeamCandidate& c, int sensor, double range_m) {
   EkfSlam& f = branch.filter;
-  const StateBlock* wall_block_ptr = f.Find(c.wall_id);
-  if (wall_block_ptr == nullptr) return -1;
-  const StateBlock wall_block = *wall_block_ptr;
-  const Eigen::Vector2d wall = f.value(c.wall_id);
+  const StateBlock* source_ptr = f.Find(c.wall_id);
+  if (source_ptr == nullptr) return -1;
+  const StateBlock source = *source_ptr;
+  // The known line W and ∂W/∂(source feature): the identity for a wall; for a corner
+  // segment on the line of direction δ = φ_c + k through c, r = n(δ)·c:
+  //   ∂r/∂(x_c, y_c) = n(δ),  ∂r/∂φ_c = −u(δ)·c,  ∂δ/∂φ_c = 1.
+  Eigen::Vector2d wall;
+  Eigen::MatrixXd J_source;
+  Vec2 source_corner{};
+  if (c.from_corner) {
+    const Eigen::Vector3d corner = f.value(c.wall_id);
+    const CornerType type = source.kind == StateKind::kConcaveCorner ? CornerType::kConcave
+                                                                     : CornerType::kConvex;
+    wall = CornerSegmentWall(corner, type, c.source_segment);
+    source_corner = Vec2{corner(0), corner(1)};
+    const Vec2 n = Perp(UnitVector(wall(1)));
+    const double u_dot_c = Dot(UnitVector(wall(1)), source_corner);
+    J_source.resize(2, 3);
+    J_source << n.x, n.y, -u_dot_c, 0.0, 0.0, 1.0;
+  } else {
+    wall = f.value(c.wall_id);
+    J_source = Eigen::Matrix2d::Identity();
+  }
   const Eigen::Vector3d pose = f.mean().head<3>();
   const SensorModel& model = f.robot().sensors[sensor];
   const HitPoint hit = ComputeHitPoint(pose, model, range_m);
   const CornerInit init = InitCornerFromWall(wall, hit.point, c.corner_type, c.wall_segment);
 
-  // g(x_r, W, z): G_x over the pose and the wall, G_z R G_zᵀ from the range (SPEC §5.3).
+  // g(x_r, W, z): G_x over the pose and W's feature, G_z R G_zᵀ from the range (SPEC §5.3).
   Eigen::MatrixXd G_x = Eigen::MatrixXd::Zero(3, f.state_size());
   G_x.leftCols<3>() = init.J_point * hit.J_pose;
-  G_x.middleCols<2>(wall_block.offset) = init.J_wall;
+  G_x.middleCols(source.offset, source.dim) = init.J_wall * J_source;
   const Eigen::Vector3d g_z = init.J_point * hit.J_range;
   const double sigma = model.noise_rel * range_m;
   const Eigen::Matrix3d measurement_cov = g_z * g_z.transpose() * sigma * sigma;
@@ -164,19 +237,137 @@ int InitCorner(ScenarioBranch& branch, const BeamCandidate& c, int sensor, doubl
       c.wall_segment == CornerSegment::kA ? CornerSegment::kB : CornerSegment::kA;
   const int corner_id = f.AddFeature(kind, init.corner, G_x, measurement_cov);
 
-  // W's observed extent, measured from the corner point along the segment it becomes.
-  const double s_c = Dot(UnitVector(wall(1)), Vec2{init.corner(0), init.corner(1)});
-  const bool segment_runs_along_wall =
-      (c.corner_type == CornerType::kConcave) == (c.wall_segment == CornerSegment::kA);
-  const double known_extent = segment_runs_along_wall ? wall_block.extent_max_m - s_c
-                                                      : s_c - wall_block.extent_min_m;
-  f.ExtendExtent(corner_id, c.wall_segment, std::max(0.0, known_extent));
+  const Vec2 corner_point{init.corner(0), init.corner(1)};
+  if (c.from_corner) {
+    // The shared segment runs between the two corner points and is closed at both.
+    const double length_m = Distance(corner_point, source_corner);
+    f.ExtendExtent(corner_id, c.wall_segment, length_m);
+    const StateBlock* s = f.Find(c.wall_id);
+    f.SetExtent(c.wall_id,
+                c.source_segment == CornerSegment::kA ? length_m : s->extent_min_m,
+                c.source_segment == CornerSegment::kB ? length_m : s->extent_max_m);
+    branch.closed_segments.insert({c.wall_id, c.source_segment});
+    branch.closed_segments.insert({corner_id, c.wall_segment});
+  } else {
+    // W's observed extent, measured from the corner point along the segment it becomes.
+    const double s_c = Dot(UnitVector(wall(1)), corner_point);
+    const bool segment_runs_along_wall =
+        (c.corner_type == CornerType::kConcave) == (c.wall_segment == CornerSegment::kA);
+    const double known_extent = segment_runs_along_wall ? source.extent_max_m - s_c
+                                                        : s_c - source.extent_min_m;
+    f.ExtendExtent(corner_id, c.wall_segment, std::max(0.0, known_extent));
+  }
   const BeamObservation obs = f.PredictBeam(corner_id, new_segment, sensor, range_m);
   f.ExtendExtent(corner_id, new_segment, std::max(0.0, obs.along_m));
-  f.RemoveState(c.wall_id);
-  branch.walls_absorbed.push_back({c.wall_id, corner_id, c.wall_segment});
+  if (!c.from_corner) {
+    f.RemoveState(c.wall_id);
+    branch.walls_absorbed.push_back({c.wall_id, corner_id, c.wall_segment});
+  }
   ++branch.corners_initialised;
   return corner_id;
+}
+
+bool MappedLineCovers(const EkfSlam& f, const Eigen::Vector2d& wall, double lo, double hi,
+                      double max_angle_rad, const ScenarioOptions& o, int exclude_id) {
+  const Vec2 u = UnitVector(wall(1)), n = Perp(u);
+  const Vec2 mid = wall(0) * n + 0.5 * (lo + hi) * u;
+  struct Piece {
+    Eigen::Vector2d line;
+    Vec2 a, b;  // observed end points
+  };
+  for (const StateBlock& b : f.blocks()) {
+    if (b.id == exclude_id) continue;
+    std::vector<Piece> pieces;
+    if (b.kind == StateKind::kWall) {
+      const Eigen::Vector2d l = f.mean().segment<2>(b.offset);
+      const Vec2 ul = UnitVector(l(1)), foot = l(0) * Perp(ul);
+      pieces.push_back({l, foot + b.extent_min_m * ul, foot + b.extent_max_m * ul});
+    } else if (b.kind != StateKind::kPoseClone) {
+      const Eigen::Vector3d c = f.mean().segment<3>(b.offset);
+      const CornerType type =
+          b.kind == StateKind::kConcaveCorner ? CornerType::kConcave : CornerType::kConvex;
+      const Vec2 cp{c(0), c(1)};
+      pieces.push_back({CornerSegmentWall(c, type, CornerSegment::kA), cp,
+                        cp + b.extent_min_m * UnitVector(c(2))});
+      pieces.push_back({CornerSegmentWall(c, type, CornerSegment::kB), cp,
+                        cp + b.extent_max_m * UnitVector(c(2) + 0.5 * kPi)});
+    }
+    for (const Piece& piece : pieces) {
+      if (std::abs(WrapAngle(piece.line(1) - wall(1))) > max_angle_rad) continue;
+      if (std::abs(WallSignedDistance(piece.line, mid)) > o.duplicate_offset_m) continue;
+      const double ta = Dot(u, piece.a), tb = Dot(u, piece.b);
+      if (hi >= std::min(ta, tb) - o.extent_margin_m && lo <= std::max(ta, tb) + o.extent_margin_m) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+int FuseCoincidentLines(ScenarioBranch& branch, const ScenarioOptions& o) {
+  EkfSlam& f = branch.filter;
+  struct Line {
+    int id;
+    CornerSegment segment;
+    int offset, dim;
+    Eigen::Vector2d wall;          // canonical (r, φ)
+    Eigen::Matrix<double, 2, 3> J;  // ∂wall/∂(feature block), dim columns used
+  };
+  std::vector<Line> lines;
+  for (const StateBlock& b : f.blocks()) {
+    if (b.kind == StateKind::kPoseClone) continue;
+    if (b.kind == StateKind::kWall) {
+      Line l{b.id, CornerSegment::kA, b.offset, 2, f.mean().segment<2>(b.offset),
+             Eigen::Matrix<double, 2, 3>::Zero()};
+      l.J.leftCols<2>().setIdentity();
+      lines.push_back(l);
+      continue;
+    }
+    const Eigen::Vector3d c = f.mean().segment<3>(b.offset);
+    const CornerType type =
+        b.kind == StateKind::kConcaveCorner ? CornerType::kConcave : CornerType::kConvex;
+    const Vec2 cp{c(0), c(1)};
+    for (CornerSegment seg : {CornerSegment::kA, CornerSegment::kB}) {
+      const Eigen::Vector2d wall = CornerSegmentWall(c, type, seg);
+      const Vec2 u = UnitVector(wall(1)), n = Perp(u);
+      Line l{b.id, seg, b.offset, 3, wall, Eigen::Matrix<double, 2, 3>::Zero()};
+      // r = n(δ)·c with δ = φ_c + const: ∂r/∂c = n, ∂r/∂φ_c = −u·c, ∂δ/∂φ_c = 1.
+      l.J << n.x, n.y, -Dot(u, cp), 0.0, 0.0, 1.0;
+      lines.push_back(l);
+    }
+  }
+  int fused = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    for (std::size_t j = i + 1; j < lines.size(); ++j) {
+      const Line& x = lines[i];
+      const Line& y = lines[j];
+      if (x.id == y.id) continue;
+      const auto key = std::make_pair(std::make_pair(x.id, x.segment), std::make_pair(y.id, y.segment));
+      if (branch.fused_lines.contains(key)) continue;
+      Eigen::Vector2d delta = x.wall - y.wall;
+      delta(1) = WrapAngle(delta(1));
+      if (delta.norm() < 1e-9) continue;  // one by construction (a chained corner's segment)
+      if (std::abs(delta(1)) > o.duplicate_angle_rad) continue;
+      if (std::abs(delta(0)) > o.duplicate_offset_m) continue;
+      Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, f.state_size());
+      H.middleCols(x.offset, x.dim) += x.J.leftCols(x.dim);
+      H.middleCols(y.offset, y.dim) -= y.J.leftCols(y.dim);
+      // A perfect constraint, kept regular: a chained corner's direction is the one it
+      // came from exactly, so that part of Δ can have no variance at all.
+      const double sigma = 1e-5;
+      const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * sigma * sigma;
+      const Eigen::Matrix2d S = H * f.covariance() * H.transpose() + R;
+      const Eigen::LDLT<Eigen::Matrix2d> ldlt(S);
+      if (ldlt.info() != Eigen::Success || (ldlt.vectorD().array() <= 0.0).any()) continue;
+      if (delta.dot(ldlt.solve(delta)) > o.merge_wall_chi2) continue;
+      f.ApplyLinearUpdate(H, -delta, R);
+      branch.fused_lines.insert(key);
+      ++branch.lines_fused;
+      ++fused;
+      return fused;  // the lines moved: look again next scan
+    }
+  }
+  return fused;
 }
 
 namespace {

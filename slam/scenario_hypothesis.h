@@ -14,6 +14,8 @@
 #pragma once
 
 #include <cstdint>
+#include <set>
+#include <utility>
 #include <vector>
 
 #include "slam/delayed_wall_init.h"
@@ -65,6 +67,13 @@ struct ScenarioBranch {
     CornerSegment segment;
   };
   std::vector<Absorbed> walls_absorbed;
+  // Corner segments closed by a chained corner at their far end (SPEC §5.3: a room's walls
+  // chain from corner to corner): (feature id, segment). A closed segment's extent is the
+  // distance between its two corners and a hit may pass it only by the tip margin.
+  std::set<std::pair<int, CornerSegment>> closed_segments;
+  // Pairs of map lines constrained to be one (FuseCoincidentLines), as (id, segment) pairs.
+  std::set<std::pair<std::pair<int, CornerSegment>, std::pair<int, CornerSegment>>> fused_lines;
+  int lines_fused{0};
   int walls_initialised{0};
   int corners_initialised{0};
 
@@ -75,9 +84,11 @@ struct BeamCandidate {
   enum class Kind { kKnown, kNewCorner, kUnexplained } kind{Kind::kUnexplained};
   BeamObservation obs;  // kKnown: the linearised beam (feature, segment)
   double nis{0.0};      // kKnown: ν²/S alone
-  int wall_id{-1};      // kNewCorner: the known wall W
+  int wall_id{-1};      // kNewCorner: the feature holding the known line W
+  bool from_corner{false};  // W is segment `source_segment` of corner `wall_id`, not a wall
+  CornerSegment source_segment{CornerSegment::kA};
   CornerType corner_type{CornerType::kConcave};
-  CornerSegment wall_segment{CornerSegment::kA};  // which segment W becomes
+  CornerSegment wall_segment{CornerSegment::kA};  // which segment of the new corner W becomes
 };
 
 // A mapped feature's predicted hit of one beam: valid geometry and within the feature's
@@ -107,6 +118,26 @@ std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int
 // and the beam: full joint covariance (SPEC §5.3), the wall leaves the state. Returns the
 // corner's id, or −1 when the corner would not be geometrically valid.
 int InitCorner(ScenarioBranch& branch, const BeamCandidate& c, int sensor, double range_m);
+
+// True when the piece [lo, hi] (along u(φ)) of line `wall` lies on a line the map already
+// has — a wall or a corner segment within `max_angle_rad` and duplicate_offset_m — and within
+// that feature's observed extent plus the association margin. A collinear piece beyond it
+// (the wall behind a cabinet, on the far side of a door) is a line of its own. Feature
+// `exclude_id` is not considered.
+bool MappedLineCovers(const EkfSlam& f, const Eigen::Vector2d& wall, double lo, double hi,
+                      double max_angle_rad, const ScenarioOptions& options, int exclude_id = -1);
+
+// Loop closure on lines: two map lines (walls or corner segments of different features)
+// that lie on one line — same free side, within duplicate_angle_rad and duplicate_offset_m,
+// and their difference Δ = line_X − line_Y within χ²₂(0.99) = merge_wall_chi2 of its
+// covariance J P Jᵀ — are made one by the perfect constraint Δ = 0 (an EKF update with
+// R ≈ 0). So a wall mapped twice (the robot came back with drift before the first copy's
+// extent reached it) becomes consistent, and collinear pieces (the room wall on both sides
+// of a cabinet) share their line. Wherever the pieces lie: measured over seeds 1–12, fusing
+// only pieces within the 0.5 m association margin of each other was worse in the furniture
+// room (median ATE 6.7 cm) than not fusing (5.1 cm) or fusing all (4.1 cm). At most one
+// pair per call (the lines move); returns the number fused.
+int FuseCoincidentLines(ScenarioBranch& branch, const ScenarioOptions& options);
 
 // Maps agree: same feature kinds and counts, and pose and features pairwise within the
 // merge gates (Mahalanobis, covariances of `a`).

@@ -24,6 +24,10 @@ struct ScenarioOptions {
   double extent_margin_m{0.50};   // hit may lie this far beyond a feature's observed extent
                                   // (the front beam reaches ~0.4 m ahead of the side beam)
   double corner_tip_margin_m{0.05};  // ... and this far past a corner point (spot width)
+                                     // or past a closed segment's far corner
+  double extend_extent_max_nis{2.71};  // only beams with ν²/S under χ²₁(0.90) widen the
+                                       // observed extent (beams past a wall's end that fit it
+                                       // loosely are mostly the next wall's)
 
   // Score terms.
   double detection_probability{0.95};  // P_D of a mapped feature in the beam's valid range
@@ -56,6 +60,14 @@ struct ScenarioOptions {
   double corner_min_offset_sigmas{2.0};  // at least this many range σ (σ = noise_rel · z)
   double corner_max_offset_m{0.80};  // ... and within a beam's reach of W (max range)
   double corner_max_distance_m{1.00};  // the corner point this close to the sensor
+  // Chaining (SPEC §5.3: a corner's segment is a known wall for the next corner). Off by
+  // default: it finds every corner of a room (rectangle 4 of 4, L-room 6 of 6) and lowers
+  // the ATE there (medians over seeds 1–12: 1.20 → 0.93 cm, 1.92 → 1.34 cm), but the pose
+  // becomes overconfident (median ANEES 1.7 → 7.2 and 1.9 → 10.4, 3 expected), and at the
+  // furniture room's 135° corners right-angle corners step along the slanted wall.
+  bool chain_corners{false};
+  double chain_min_length_m{0.30};  // a chained corner at least this far from the corner it
+                                    // chains from (shorter walls: a staircase on a slant)
   double corner_inside_m{0.10};      // corner point may lie this far inside W's extent end
   double corner_ahead_m{0.80};       // ... and up to this far beyond it, at the end of W the
                                      // robot heads to (a corner behind it was passed, not found)

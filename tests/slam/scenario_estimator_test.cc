@@ -3,6 +3,7 @@
 // exact odometry, no engine. A straight wall, a concave and a convex corner approached along
 // a wall must each end in the right committed scenario; wrong branches die within a bounded
 // number of beams; the N-best cap and merging hold.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -246,6 +247,43 @@ TEST_P(ScenarioSeededTest, ConvexCornerApproachedAlongWallIsCommittedConvex) {
   EXPECT_EQ(CountType(map, MapFeature::Type::kWall), 0);
 }
 
+// Along y = 0 into the concave corner (2, 0), up x = 2 into the concave corner (2, 1.6):
+// with chaining the second corner grows from the first one's segment on x = 2 (SPEC §5.3);
+// without, the wall y = 1.6 is a wall of its own.
+ConstructedRun TwoCornerRun(std::uint64_t seed) {
+  const int turn_steps = 150;
+  return {{{{-5.0, 0.0}, {2.0, 0.0}}, {{2.0, 0.0}, {2.0, 1.6}}, {{2.0, 1.6}, {-5.0, 1.6}}},
+          {0.0, 0.35, 0.0},
+          {{800, kSpeed_m_per_step, 0.0},
+           {turn_steps, 0.0, 0.5 * kPi / turn_steps},
+           {450, kSpeed_m_per_step, 0.0},
+           {turn_steps, 0.0, 0.5 * kPi / turn_steps},
+           {600, kSpeed_m_per_step, 0.0}},
+          seed};
+}
+
+TEST_P(ScenarioSeededTest, ChainedCornerGrowsFromTheFirstCornersSegment) {
+  const ConstructedRun run = TwoCornerRun(GetParam());
+  EstimatorDef def = MakeDef(run.start);
+  def.scenario.chain_corners = true;
+  ScenarioEstimator est(def);
+  Drive(run, est, def);
+  const std::vector<MapFeature> map = est.map();
+  ASSERT_EQ(CountType(map, MapFeature::Type::kConcaveCorner), 2);
+  EXPECT_EQ(CountType(map, MapFeature::Type::kConvexCorner), 0);
+  EXPECT_EQ(CountType(map, MapFeature::Type::kWall), 0);
+  std::vector<Vec2> corners;
+  for (const MapFeature& f : map) corners.push_back({f.params(0), f.params(1)});
+  std::sort(corners.begin(), corners.end(), [](Vec2 a, Vec2 b) { return a.y < b.y; });
+  EXPECT_LT(Distance(corners[0], Vec2{2.0, 0.0}), 0.05);
+  EXPECT_LT(Distance(corners[1], Vec2{2.0, 1.6}), 0.05);
+
+  def.scenario.chain_corners = false;
+  ScenarioEstimator plain(def);
+  Drive(run, plain, def);
+  EXPECT_EQ(CountType(plain.map(), MapFeature::Type::kConcaveCorner), 1);
+}
+
 TEST_P(ScenarioSeededTest, WrongBranchesDieWithinTheAmbiguityLimit) {
   // At both corners the readings are ambiguous for a while (corner, a new wall or clutter);
   // the losing branches die by the measurements within the ambiguity limit (30 beams) —
@@ -305,6 +343,40 @@ TEST(ScenarioEstimatorTest, AgreeingMapsMergeAndDifferentMapsDoNot) {
   d.filter.AddFeature(StateKind::kWall, Eigen::Vector2d(1.05, kPi / 2), Eigen::MatrixXd::Zero(2, d.filter.state_size()),
                       Eigen::Vector2d(1e-4, 1e-4).asDiagonal());
   EXPECT_FALSE(MapsAgree(c, d, def.scenario));  // a wall 5σ apart
+}
+
+// Loop closure on lines: the same wall mapped twice (two features 1 cm apart, each known to
+// 3 cm) is made one — afterwards both have the same line and their difference no variance;
+// a parallel wall 0.5 m away, or one 5 cm away but each known to 5 mm, stays apart.
+TEST(ScenarioEstimatorTest, CoincidentLinesAreFusedAndDistinctOnesAreNot) {
+  const EstimatorDef def = MakeDef({0.0, 0.35, 0.0});
+  const auto with_walls = [&](double r2, double sigma) {
+    EkfSlam filter(def.robot, def.odometry, JacobianMode::kFej, def.start,
+                   Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal());
+    const Eigen::Matrix2d cov = Eigen::Vector2d(sigma * sigma, 1e-4).asDiagonal();
+    filter.AddFeature(StateKind::kWall, Eigen::Vector2d(0.0, 0.0),
+                      Eigen::MatrixXd::Zero(2, filter.state_size()), cov);
+    filter.AddFeature(StateKind::kWall, Eigen::Vector2d(r2, 0.0),
+                      Eigen::MatrixXd::Zero(2, filter.state_size()), cov);
+    return ScenarioBranch(filter);
+  };
+  ScenarioBranch same = with_walls(0.01, 0.03);
+  EXPECT_EQ(FuseCoincidentLines(same, def.scenario), 1);
+  const std::vector<StateBlock>& b = same.filter.blocks();
+  const Eigen::Vector2d w1 = same.filter.mean().segment<2>(b[0].offset);
+  const Eigen::Vector2d w2 = same.filter.mean().segment<2>(b[1].offset);
+  EXPECT_NEAR(w1(0), w2(0), 1e-6);
+  EXPECT_NEAR(w1(0), 0.005, 1e-4);  // equal weights: the mean of the two
+  const double var_diff = same.filter.covariance()(b[0].offset, b[0].offset) +
+                          same.filter.covariance()(b[1].offset, b[1].offset) -
+                          2.0 * same.filter.covariance()(b[0].offset, b[1].offset);
+  EXPECT_LT(var_diff, 1e-8);
+  EXPECT_EQ(FuseCoincidentLines(same, def.scenario), 0);  // once is enough
+
+  ScenarioBranch far = with_walls(0.5, 0.03);
+  EXPECT_EQ(FuseCoincidentLines(far, def.scenario), 0);
+  ScenarioBranch sure = with_walls(0.05, 0.005);  // 7σ of the difference apart
+  EXPECT_EQ(FuseCoincidentLines(sure, def.scenario), 0);
 }
 
 TEST(ScenarioEstimatorTest, MergingKeepsOneBranchOnAPlainWall) {
