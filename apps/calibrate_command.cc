@@ -20,7 +20,7 @@ int CalibrateOdometryCommand(const CalibrateOptions& o) {
         config.controller.speed_m_s = speed;
         config.wheel_radius_tolerance_rel = o.wheel_tolerance;
         const RunResult run = Run(world, config);
-        const auto w = OdometryWindowErrors(world.robot, run, o.window_s);
+        const auto w = OdometryWindowErrors(world.robot, run, o.window_s, o.remove_wheel_bias);
         windows.insert(windows.end(), w.begin(), w.end());
       }
     }

@@ -26,6 +26,8 @@ void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
   sub->add_option("--wheel-tolerance", o.wheel_tolerance,
                   "Relative sigma of each wheel's true radius, drawn per run (unknown to the estimator)")
       ->check(CLI::Range(0.0, 0.05))->capture_default_str();
+  sub->add_flag("--estimate-wheels", o.estimate_wheels,
+                "The estimator estimates each wheel's radius error (prior sigma: --wheel-tolerance)");
   sub->add_flag("--model-spot", o.model_spot,
                 "The estimator models the IR spot (nearest of its fan of rays) instead of one ray");
   sub->add_option("--odometry-noise", o.odometry_noise,
@@ -112,6 +114,8 @@ void RegisterCommands(CLI::App& cli, CommandSet& c) {
   cal->add_option("--wheel-tolerance", c.calibrate.wheel_tolerance,
                   "Relative sigma of each wheel's true radius, drawn per run")
       ->check(CLI::Range(0.0, 0.05))->capture_default_str();
+  cal->add_flag("--remove-wheel-bias", c.calibrate.remove_wheel_bias,
+                "Take each run's wheel-radius error out first: the noise for --estimate-wheels");
   cal->callback([&c] { c.chosen = [&c] { return CalibrateOdometryCommand(c.calibrate); }; });
 
   CLI::App* gen = cli.add_subcommand("generate", "Generate a random rectilinear apartment (valid by construction)");

@@ -23,6 +23,7 @@ struct RunOptions {
   std::string association{"oracle"};
   double wheel_tolerance{0.001};
   bool model_spot{false};
+  bool estimate_wheels{false};
   std::vector<double> odometry_noise;  // {a_u, b_u}; empty ⇒ the calibrated constants
   std::string out_dir{"out/run"};
   std::string png_path;
@@ -81,6 +82,7 @@ struct CalibrateOptions {
   std::uint64_t seed{1};
   std::vector<double> speeds{0.1, 0.2, 0.3};  // cruise speeds driven: |u| must vary for a_u vs b_u
   double wheel_tolerance{0.001};
+  bool remove_wheel_bias{false};  // fit the white part only (for --estimate-wheels)
 };
 
 int RunCommand(const RunOptions& options);

@@ -1,5 +1,7 @@
 #include "apps/odometry_calibration.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -8,11 +10,12 @@
 namespace irslam::app {
 
 std::vector<CalibrationWindowError> OdometryWindowErrors(const worlds::RobotDef& robot,
-                                                         const RunResult& run, double window_s) {
+                                                         const RunResult& run, double window_s,
+                                                         bool remove_wheel_bias) {
   const double counts_per_m = robot.encoder_counts_per_rev / (2.0 * kPi * robot.wheel_radius_m);
   const int per_window = std::max(1, static_cast<int>(std::lround(window_s * robot.encoder_rate_hz)));
-  std::vector<CalibrationWindowError> out;
-  CalibrationWindowError left, right;
+  // Per interval and wheel: measured counts u and error e = u − u_true.
+  std::vector<std::array<double, 2>> u, e;
   Pose2 previous = run.steps.empty() ? Pose2{} : run.steps.front().truth;
   for (std::size_t k = 1; k < run.steps.size(); ++k) {
     const StepRecord& s = run.steps[k];
@@ -22,17 +25,46 @@ std::vector<CalibrationWindowError> OdometryWindowErrors(const worlds::RobotDef&
     previous = s.truth;
     const double true_left = (ds - 0.5 * robot.wheel_base_m * dtheta) * counts_per_m;
     const double true_right = (ds + 0.5 * robot.wheel_base_m * dtheta) * counts_per_m;
-    for (auto [w, measured, truth] :
-         {std::tuple{&left, s.ticks_left, true_left}, std::tuple{&right, s.ticks_right, true_right}}) {
-      w->error_counts += measured - truth;
-      w->sum_abs_u += std::abs(measured);
-      w->sum_u2 += static_cast<double>(measured) * measured;
-      ++w->intervals;
+    u.push_back({static_cast<double>(s.ticks_left), static_cast<double>(s.ticks_right)});
+    e.push_back({s.ticks_left - true_left, s.ticks_right - true_right});
+  }
+  if (remove_wheel_bias) {
+    // A wheel of radius r·(1 + ε) counts u = u_true / (1 + ε) ≈ u_true·(1 − ε): e ≈ −ε u.
+    // ε per wheel is the median over the run's windows of −Σe / Σu (robust to the windows
+    // where the wheels slip on a wet floor or spin against a wall), and taking ε·u out
+    // leaves the white part of the error.
+    for (int w = 0; w < 2; ++w) {
+      std::vector<double> ratios;
+      double se = 0.0, su = 0.0;
+      int n = 0;
+      for (std::size_t i = 0; i < u.size(); ++i) {
+        se += e[i][w];
+        su += u[i][w];
+        if (++n == per_window) {
+          if (std::abs(su) > 0.5 * per_window) ratios.push_back(-se / su);
+          se = su = 0.0;
+          n = 0;
+        }
+      }
+      if (ratios.empty()) continue;
+      std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+      const double epsilon = ratios[ratios.size() / 2];
+      for (std::size_t i = 0; i < u.size(); ++i) e[i][w] += epsilon * u[i][w];
     }
-    if (left.intervals == per_window) {
-      out.push_back(left);
-      out.push_back(right);
-      left = right = {};
+  }
+  std::vector<CalibrationWindowError> out;
+  CalibrationWindowError window[2];
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    for (int w = 0; w < 2; ++w) {
+      window[w].error_counts += e[i][w];
+      window[w].sum_abs_u += std::abs(u[i][w]);
+      window[w].sum_u2 += u[i][w] * u[i][w];
+      ++window[w].intervals;
+    }
+    if (window[0].intervals == per_window) {
+      out.push_back(window[0]);
+      out.push_back(window[1]);
+      window[0] = window[1] = {};
     }
   }
   return out;

@@ -30,9 +30,12 @@ struct CalibrationWindowError {
   int intervals{0};
 };
 
-// The per-wheel window errors of one run.
+// The per-wheel window errors of one run. With `remove_wheel_bias` each wheel's constant
+// radius error, fitted over the run, is taken out first: the white part that remains is what
+// a filter estimating the radius errors (OdometryNoise::wheel_scale_sigma_rel) must model.
 std::vector<CalibrationWindowError> OdometryWindowErrors(const worlds::RobotDef& robot,
-                                                         const RunResult& run, double window_s);
+                                                         const RunResult& run, double window_s,
+                                                         bool remove_wheel_bias = false);
 
 struct OdometryCalibration {
   slam::OdometryNoise noise;

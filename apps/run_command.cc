@@ -90,6 +90,7 @@ RunConfig MakeRunConfig(const RunOptions& o) {
   config.association = o.association;
   config.wheel_radius_tolerance_rel = o.wheel_tolerance;
   config.model_spot = o.model_spot;
+  config.estimate_wheels = o.estimate_wheels;
   if (o.odometry_noise.size() == 2) config.odometry_noise = {o.odometry_noise[0], o.odometry_noise[1]};
   return config;
 }

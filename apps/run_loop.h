@@ -27,6 +27,10 @@ namespace irslam::app {
 // with its defaults: wall following at 0.1, 0.2 and 0.3 m/s, wheel tolerance 0.1 %, error
 // windows of 5 s (about 1 m of travel).
 inline constexpr slam::OdometryNoise kCalibratedOdometryNoise{0.0299, 0.0066};
+// The white part alone, for an estimator that estimates the wheel radius errors
+// (RunConfig::estimate_wheels): the same command with --remove-wheel-bias, which takes each
+// run's radius error (median over its 5 s windows) out of the count error before the fit.
+inline constexpr slam::OdometryNoise kCalibratedWhiteOdometryNoise{0.0212, 0.0008};
 
 // Everything that defines a run besides the world.
 struct RunConfig {
@@ -50,6 +54,11 @@ struct RunConfig {
   // calibrated odometry noise also covers each run's unmodelled wheel-radius bias, and the
   // one-ray model's bias had hidden that. Off by default until the bias is estimated.
   bool model_spot{false};
+  // The estimator estimates each wheel's radius error (OdometryNoise::wheel_scale_sigma_rel,
+  // prior σ = wheel_radius_tolerance_rel, the manufacturing tolerance) and models only the
+  // white part of the count error (kCalibratedWhiteOdometryNoise) unless odometry_noise is
+  // set.
+  bool estimate_wheels{false};
   engine::ControllerDef controller{};
   std::string estimator{"none"};     // none | ekf | fej
   std::string association{"oracle"};  // oracle | scenario

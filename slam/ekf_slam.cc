@@ -30,31 +30,53 @@ EkfSlam::EkfSlam(RobotModel robot, OdometryNoise odometry, JacobianMode mode, Po
       max_incidence_rad_(max_incidence_rad),
       x_(Eigen::Vector3d(start.x, start.y, WrapAngle(start.theta_rad))),
       P_(start_covariance),
-      pose_prior_(x_.head<3>()) {}
+      pose_prior_(x_.head<3>()) {
+  if (odometry_.wheel_scale_sigma_rel > 0.0) {
+    robot_dim_ = 5;
+    x_.conservativeResize(5);
+    x_.tail<2>().setZero();
+    P_.conservativeResizeLike(Eigen::MatrixXd::Zero(5, 5));
+    const double v = odometry_.wheel_scale_sigma_rel * odometry_.wheel_scale_sigma_rel;
+    P_(3, 3) = v;
+    P_(4, 4) = v;
+  }
+}
 
 void EkfSlam::Predict(double counts_left, double counts_right) {
+  // With estimated wheel radius errors the wheels travelled as if they had counted
+  // u·(1 + ε): the motion model takes those effective counts, and
+  //   ∂x'/∂ε_L = ∂x'/∂u_L · u_L,  ∂x'/∂ε_R = ∂x'/∂u_R · u_R,  ε constant.
+  const double left = robot_dim_ == 5 ? counts_left * (1.0 + x_(3)) : counts_left;
+  const double right = robot_dim_ == 5 ? counts_right * (1.0 + x_(4)) : counts_right;
   const Eigen::Vector3d pose = x_.head<3>();
-  const Eigen::Vector3d predicted = PropagatePose(pose, counts_left, counts_right, robot_);
+  const Eigen::Vector3d predicted = PropagatePose(pose, left, right, robot_);
   Eigen::Matrix3d F;
   if (mode_ == JacobianMode::kFej) {
     F = Eigen::Matrix3d::Identity();
     F(0, 2) = -(predicted(1) - pose_prior_(1));
     F(1, 2) = predicted(0) - pose_prior_(0);
   } else {
-    F = MotionJacobianPose(pose, counts_left, counts_right, robot_);
+    F = MotionJacobianPose(pose, left, right, robot_);
   }
-  const Eigen::Matrix<double, 3, 2> G =
-      MotionJacobianCounts(pose, counts_left, counts_right, robot_);
+  const Eigen::Matrix<double, 3, 2> G = MotionJacobianCounts(pose, left, right, robot_);
   const Eigen::Matrix2d Q = OdometryCovariance(counts_left, counts_right, odometry_);
 
   const int n = state_size();
-  const Eigen::Matrix3d P_rr = P_.topLeftCorner<3, 3>();
-  const Eigen::Matrix3d P_rr_next = F * P_rr * F.transpose() + G * Q * G.transpose();
-  P_.topLeftCorner<3, 3>() = 0.5 * (P_rr_next + P_rr_next.transpose());
-  if (n > 3) {
-    const Eigen::MatrixXd P_rm = F * P_.topRightCorner(3, n - 3);
-    P_.topRightCorner(3, n - 3) = P_rm;
-    P_.bottomLeftCorner(n - 3, 3) = P_rm.transpose();
+  const int r = robot_dim_;
+  Eigen::MatrixXd F_r = Eigen::MatrixXd::Identity(r, r);
+  F_r.topLeftCorner<3, 3>() = F;
+  if (r == 5) {
+    F_r.block<3, 1>(0, 3) = G.col(0) * counts_left;
+    F_r.block<3, 1>(0, 4) = G.col(1) * counts_right;
+  }
+  const Eigen::MatrixXd P_rr = P_.topLeftCorner(r, r);
+  Eigen::MatrixXd P_rr_next = F_r * P_rr * F_r.transpose();
+  P_rr_next.topLeftCorner<3, 3>() += G * Q * G.transpose();
+  P_.topLeftCorner(r, r) = 0.5 * (P_rr_next + P_rr_next.transpose());
+  if (n > r) {
+    const Eigen::MatrixXd P_rm = F_r * P_.topRightCorner(r, n - r);
+    P_.topRightCorner(r, n - r) = P_rm;
+    P_.bottomLeftCorner(n - r, r) = P_rm.transpose();
   }
   x_.head<3>() = predicted;
   pose_prior_ = predicted;

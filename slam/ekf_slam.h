@@ -114,6 +114,8 @@ class EkfSlam {
   const Eigen::MatrixXd& covariance() const { return P_; }
   Pose2 pose() const { return {x_(0), x_(1), x_(2)}; }
   Eigen::Matrix3d pose_covariance() const { return P_.topLeftCorner<3, 3>(); }
+  // Robot states: the pose (3), then the wheel radius errors (ε_L, ε_R) when estimated.
+  int robot_dim() const { return robot_dim_; }
   // x̂_{k|k−1}: the latest propagated pose (FEJ linearisation point of the robot).
   const Eigen::Vector3d& pose_prior() const { return pose_prior_; }
   // The last propagation Jacobian used (Φ for FEJ, F_x for standard).
@@ -134,6 +136,7 @@ class EkfSlam {
   Eigen::Vector3d pose_prior_;
   Eigen::Matrix3d last_F_{Eigen::Matrix3d::Identity()};
   int next_id_{0};
+  int robot_dim_{3};
 };
 
 }  // namespace irslam::slam

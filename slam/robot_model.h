@@ -67,6 +67,10 @@ struct RobotModel {
 struct OdometryNoise {
   double a_u{0.01};  // relative part, dimensionless
   double b_u{0.02};  // absolute part, counts per interval
+  // Each wheel's radius error ε (true radius r·(1 + ε)) as a state of the filter, constant,
+  // with this prior σ; 0: not estimated (the radii are taken as nominal). Then σ_u is
+  // meant to describe the white part of the count error only.
+  double wheel_scale_sigma_rel{0.0};
 };
 
 }  // namespace irslam::slam

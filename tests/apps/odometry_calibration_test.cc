@@ -64,5 +64,31 @@ TEST(OdometryCalibrationTest, ShippedConstantsDescribeTheSimulatorsError) {
   EXPECT_NEAR(normalised, 1.0, 0.4) << "refit: a_u = " << fit.noise.a_u << ", b_u = " << fit.noise.b_u;
 }
 
+TEST(OdometryCalibrationTest, RemovingTheWheelBiasLeavesTheIdealWheelsWhiteNoise) {
+  // Wheels 1 % off (drawn per run) against ideal ones, same seeds and driving: with each
+  // run's radius error taken out, the fitted white noise must be the ideal wheels' (the
+  // independent answer); left in, it is many times larger.
+  const worlds::World world =
+      worlds::LoadWorld(std::string(IRSLAM_SOURCE_DIR) + "/worlds/rectangle.json");
+  const auto fit = [&](double tolerance, bool remove) {
+    std::vector<CalibrationWindowError> windows;
+    for (std::uint64_t seed = 200; seed < 206; ++seed) {
+      RunConfig config;
+      config.seed = seed;
+      config.duration_s = 120.0;
+      config.controller.speed_m_s = 0.1 + 0.1 * static_cast<double>(seed % 3);
+      config.wheel_radius_tolerance_rel = tolerance;
+      const RunResult run = app::Run(world, config);
+      const auto w = OdometryWindowErrors(world.robot, run, 5.0, remove);
+      windows.insert(windows.end(), w.begin(), w.end());
+    }
+    const slam::OdometryNoise n = FitOdometryNoise(windows).noise;
+    return n.a_u * 4.5 + n.b_u;  // σ_u of a cruise interval (≈ 4.5 counts at 0.2 m/s)
+  };
+  const double ideal = fit(0.0, true);
+  EXPECT_NEAR(fit(0.01, true), ideal, 0.25 * ideal);
+  EXPECT_GT(fit(0.01, false), 5.0 * ideal);
+}
+
 }  // namespace
 }  // namespace irslam::app

@@ -9,6 +9,7 @@
 
 #include "core/angle.h"
 #include "slam/dead_reckoning.h"
+#include "slam/motion_model.h"
 #include "slam/oracle_ekf.h"
 #include "slam/wall_model.h"
 #include "tests/slam/synthetic_sim.h"
@@ -318,6 +319,42 @@ TEST(EkfSlamTest, SpotModelPredictsTheNearestRayOfTheFan) {
     // The Jacobian is the chosen ray's: ∂z/∂y_r = 1 / cos(incidence) (farther from the floor).
     EXPECT_NEAR(obs.H_pose(1), 1.0 / std::cos(DegToRad(incidence_deg)), 1e-9) << rays;
   }
+}
+
+// Wheel radius errors as states (OdometryNoise::wheel_scale_sigma_rel): a robot whose
+// right wheel is 1 % large drives straight along a mapped wall (its right wheel turning
+// 1/1.01 as far), so by its nominal radii the counts say it turns right while the wall says
+// it does not. Noise-free ranges: the estimated ε_R − ε_L must approach the true 0.01.
+TEST(EkfSlamTest, WheelScaleStatesLearnAWheelRadiusError) {
+  OdometryNoise odometry;
+  odometry.wheel_scale_sigma_rel = 0.02;
+  EkfSlam f(Robot(), odometry, JacobianMode::kFej, Pose2{0.0, 0.35, 0.0},
+            Eigen::Matrix3d(Eigen::Vector3d(1e-6, 1e-6, 1e-6).asDiagonal()));
+  ASSERT_EQ(f.robot_dim(), 5);
+  const Eigen::Vector2d floor(0.0, 0.0);
+  const int wall = f.AddFeature(StateKind::kWall, floor, Eigen::MatrixXd::Zero(2, 5),
+                                Eigen::Matrix2d::Identity() * 1e-10);
+  const double eps_right = 0.01;
+  Eigen::Vector3d truth(0.0, 0.35, 0.0);
+  for (int k = 0; k < 1000; ++k) {
+    const double left = 10.0, right = 10.0 / (1.0 + eps_right);
+    truth = PropagatePose(truth, left, right * (1.0 + eps_right), f.robot());
+    f.Predict(left, right);
+    if (k % 5 != 4) continue;
+    std::vector<BeamObservation> beams;
+    for (int i = 0; i < static_cast<int>(f.robot().sensors.size()); ++i) {
+      const double z = PredictWallRange(truth, floor, f.robot().sensors[i]).range_m;
+      beams.push_back(f.PredictBeam(wall, CornerSegment::kA, i, z));
+    }
+    f.ApplyUpdate(beams);
+  }
+  const double difference = f.mean()(4) - f.mean()(3);
+  const double sigma = std::sqrt(f.covariance()(3, 3) + f.covariance()(4, 4) -
+                                 2.0 * f.covariance()(3, 4));
+  EXPECT_NEAR(difference, eps_right, 0.001);
+  EXPECT_LT(sigma, 0.002);  // from the prior's 0.028: the wall made it observable
+  EXPECT_NEAR(truth(1), 0.35, 1e-9);  // the true path is straight
+  EXPECT_NEAR(f.pose().y, truth(1), 0.002);
 }
 
 }  // namespace
