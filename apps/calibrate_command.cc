@@ -26,9 +26,9 @@ int CalibrateOdometryCommand(const CalibrateOptions& o) {
     }
   }
   const OdometryCalibration cal = FitOdometryNoise(windows);
-  std::printf("{\n  \"a_u\": %.4f,\n  \"b_u\": %.4f,\n  \"windows\": %d,\n  \"window_s\": %.3f,\n"
+  std::printf("{\n  \"a_u\": %.4f,\n  \"b_u\": %.4f,\n  \"correlation\": %.3f,\n  \"windows\": %d,\n  \"window_s\": %.3f,\n"
               "  \"mean_log_likelihood\": %.4f,\n  \"mean_normalised_error\": %.4f\n}\n",
-              cal.noise.a_u, cal.noise.b_u, cal.windows, o.window_s, cal.mean_log_likelihood,
+              cal.noise.a_u, cal.noise.b_u, cal.noise.correlation, cal.windows, o.window_s, cal.mean_log_likelihood,
               cal.mean_normalised_error);
   return 0;
 }

@@ -121,6 +121,20 @@ OdometryCalibration FitOdometryNoise(const std::vector<CalibrationWindowError>& 
     b_lo = best_b / b_step;
     b_hi = best_b * b_step;
   }
+  // The wheels' correlation: the mean product of their normalised window errors (the
+  // windows come in (left, right) pairs of one stretch of driving).
+  double product = 0.0;
+  int pairs = 0;
+  const double a = best.noise.a_u, b = best.noise.b_u;
+  for (std::size_t i = 0; i + 1 < windows.size(); i += 2) {
+    const CalibrationWindowError& l = windows[i];
+    const CalibrationWindowError& r = windows[i + 1];
+    const double v_l = a * a * l.sum_u2 + 2.0 * a * b * l.sum_abs_u + l.intervals * b * b;
+    const double v_r = a * a * r.sum_u2 + 2.0 * a * b * r.sum_abs_u + r.intervals * b * b;
+    product += l.error_counts * r.error_counts / std::sqrt(v_l * v_r);
+    ++pairs;
+  }
+  if (pairs > 0) best.noise.correlation = std::clamp(product / pairs, -0.99, 0.99);
   return best;
 }
 

@@ -46,6 +46,8 @@ struct OdometryCalibration {
   double mean_normalised_error{0.0};
 };
 
+// `windows` as OdometryWindowErrors gives them: (left, right) pairs. Fits a_u, b_u by
+// maximum likelihood on the marginals, then the wheels' correlation ρ from the pairs.
 OdometryCalibration FitOdometryNoise(const std::vector<CalibrationWindowError>& windows);
 
 }  // namespace irslam::app

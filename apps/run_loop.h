@@ -26,11 +26,16 @@ namespace irslam::app {
 //                             worlds/furniture_room.json worlds/two_rooms.json
 // with its defaults: wall following at 0.1, 0.2 and 0.3 m/s, wheel tolerance 0.1 %, error
 // windows of 5 s (about 1 m of travel).
+// The wheels' errors are correlated (the same command prints ρ = 0.48), but the default
+// leaves ρ = 0: with it the consistency runs' seeds 1000–1049 land mid-band (FEJ ANEES 2.97)
+// while seeds 1–50 become overconfident (4.50, 9 % of steps in band; L-room 5.23) — the
+// per-run radius bias in these errors is independent per wheel, not common-mode.
 inline constexpr slam::OdometryNoise kCalibratedOdometryNoise{0.0299, 0.0066};
 // The white part alone, for an estimator that estimates the wheel radius errors
 // (RunConfig::estimate_wheels): the same command with --remove-wheel-bias, which takes each
-// run's radius error (median over its 5 s windows) out of the count error before the fit.
-inline constexpr slam::OdometryNoise kCalibratedWhiteOdometryNoise{0.0212, 0.0008};
+// run's radius error (median over its 5 s windows) out of the count error before the fit;
+// there the wheels' white errors correlate with ρ = 0.573 (common-mode slip).
+inline constexpr slam::OdometryNoise kCalibratedWhiteOdometryNoise{0.0212, 0.0008, 0.0, 0.573};
 
 // Everything that defines a run besides the world.
 struct RunConfig {

@@ -52,7 +52,10 @@ Eigen::Matrix2d OdometryCovariance(double counts_left, double counts_right,
                                    const OdometryNoise& noise) {
   const double sigma_left = noise.a_u * std::abs(counts_left) + noise.b_u;
   const double sigma_right = noise.a_u * std::abs(counts_right) + noise.b_u;
-  return Eigen::Vector2d(sigma_left * sigma_left, sigma_right * sigma_right).asDiagonal();
+  const double covariance = noise.correlation * sigma_left * sigma_right;
+  Eigen::Matrix2d Q;
+  Q << sigma_left * sigma_left, covariance, covariance, sigma_right * sigma_right;
+  return Q;
 }
 
 }  // namespace irslam::slam

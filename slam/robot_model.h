@@ -71,6 +71,10 @@ struct OdometryNoise {
   // with this prior σ; 0: not estimated (the radii are taken as nominal). Then σ_u is
   // meant to describe the white part of the count error only.
   double wheel_scale_sigma_rel{0.0};
+  // Correlation of the two wheels' count errors within an interval: Q's off-diagonal is
+  // ρ σ_uL σ_uR. Common-mode error (both wheels slip alike) moves the robot along its
+  // path and turns it little; independent wheels (ρ = 0) turn it the most.
+  double correlation{0.0};
 };
 
 }  // namespace irslam::slam

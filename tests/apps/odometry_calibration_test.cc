@@ -90,5 +90,30 @@ TEST(OdometryCalibrationTest, RemovingTheWheelBiasLeavesTheIdealWheelsWhiteNoise
   EXPECT_GT(fit(0.01, false), 5.0 * ideal);
 }
 
+TEST(OdometryCalibrationTest, FitRecoversTheWheelsCorrelation) {
+  // Window pairs drawn with σ_u = 0.02·|u| + 0.01 per interval and correlation 0.6 between
+  // the wheels: the fit must find ρ within 3 standard errors, (1 − ρ²)/√n ≈ 0.016 for n = 2000.
+  RandomStream rng(7, "calibration_test");
+  const double a = 0.02, b = 0.01, rho = 0.6;
+  std::vector<CalibrationWindowError> windows;
+  for (int k = 0; k < 2000; ++k) {
+    CalibrationWindowError w;
+    w.intervals = 500;
+    const double u = 2.0 + 6.0 * static_cast<double>(k % 4) / 3.0;  // 2 … 8 counts
+    w.sum_abs_u = w.intervals * u;
+    w.sum_u2 = w.intervals * u * u;
+    const double sigma = std::sqrt(static_cast<double>(w.intervals)) * (a * u + b);
+    const double g1 = rng.Gaussian(), g2 = rng.Gaussian();
+    CalibrationWindowError left = w, right = w;
+    left.error_counts = sigma * g1;
+    right.error_counts = sigma * (rho * g1 + std::sqrt(1.0 - rho * rho) * g2);
+    windows.push_back(left);
+    windows.push_back(right);
+  }
+  const OdometryCalibration fit = FitOdometryNoise(windows);
+  EXPECT_NEAR(fit.noise.correlation, rho, 3.0 * 0.016);
+  EXPECT_NEAR(fit.noise.a_u, a, 0.2 * a);
+}
+
 }  // namespace
 }  // namespace irslam::app
