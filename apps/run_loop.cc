@@ -48,15 +48,10 @@ slam::EstimatorDef MakeEstimatorDef(const worlds::World& world, const RunConfig&
     def.robot.sensors.push_back(m);
   }
   def.start = world.start;
-  def.odometry = config.odometry_noise;
-  if (config.estimate_wheels) {
-    // Unless set by hand, the noise is the white part only: the bias is now a state.
-    if (config.odometry_noise.a_u == kCalibratedOdometryNoise.a_u &&
-        config.odometry_noise.b_u == kCalibratedOdometryNoise.b_u) {
-      def.odometry = kCalibratedWhiteOdometryNoise;
-    }
-    def.odometry.wheel_scale_sigma_rel = config.wheel_radius_tolerance_rel;
-  }
+  // With the radius errors as states the noise is the white part only.
+  def.odometry = config.odometry_noise.value_or(
+      config.estimate_wheels ? kCalibratedWhiteOdometryNoise : kCalibratedOdometryNoise);
+  if (config.estimate_wheels) def.odometry.wheel_scale_sigma_rel = config.wheel_radius_tolerance_rel;
   return def;
 }
 

@@ -48,9 +48,10 @@ struct RunConfig {
   // after a factory odometry calibration (Borenstein & Feng's UMBmark residuals are of this
   // order); it is the systematic odometry error on top of physical slip.
   double wheel_radius_tolerance_rel{0.001};
-  // The estimator's odometry noise σ_u = a_u·|u| + b_u (counts); defaults to the values
-  // re-derived by `irslam calibrate-odometry` (apps/odometry_calibration.h).
-  slam::OdometryNoise odometry_noise{kCalibratedOdometryNoise};
+  // The estimator's odometry noise σ_u = a_u·|u| + b_u (counts); unset: the values
+  // re-derived by `irslam calibrate-odometry` (apps/odometry_calibration.h) for the mode —
+  // kCalibratedOdometryNoise, or kCalibratedWhiteOdometryNoise with estimate_wheels.
+  std::optional<slam::OdometryNoise> odometry_noise;
   // The estimator's range model: one ray along the beam (false), or the sensor's spot, the
   // nearest of its fan of rays (true; the simulated sensor reads that). The spot model makes
   // the map consistent — corner NEES at 600 s over seeds 1–12, 3 expected: rectangle

@@ -98,10 +98,6 @@ Eigen::VectorXd EkfSlam::value(int id) const {
 
 namespace {
 
-CornerType CornerTypeOf(StateKind kind) {
-  return kind == StateKind::kConcaveCorner ? CornerType::kConcave : CornerType::kConvex;
-}
-
 RangePrediction PredictRange(const Eigen::Vector3d& pose, const StateBlock& block,
                              const Eigen::Vector3d& feature, CornerSegment segment,
                              const SensorModel& sensor, double max_incidence_rad) {

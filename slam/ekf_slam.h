@@ -39,6 +39,11 @@ JacobianMode ParseJacobianMode(std::string_view name);
 
 enum class StateKind { kWall, kConcaveCorner, kConvexCorner, kPoseClone };
 
+// The corner type of a corner block's kind.
+inline CornerType CornerTypeOf(StateKind kind) {
+  return kind == StateKind::kConcaveCorner ? CornerType::kConcave : CornerType::kConvex;
+}
+
 // One block of the state vector after the robot pose.
 struct StateBlock {
   int id{-1};                 // stable id, never reused within one filter

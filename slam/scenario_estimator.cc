@@ -125,13 +125,12 @@ std::optional<TrackLine> FitTrackLine(const EkfSlam& f, const WallTrack& t) {
   return line;
 }
 
-// (d_i / σ_i)² of each hit point about the track's line, σ_i the range noise projected on
-// the line's normal (NormalSigma): the samples' range-space residuals, since a hit d off the
-// line at incidence α is d / cos α off in range.
-std::vector<double> TrackResiduals(const EkfSlam& f, const WallTrack& t,
-                                   const Eigen::Vector2d& wall) {
+// Σ (d_i / σ_i)² of the hit points about the track's line, σ_i the range noise projected on
+// the line's normal (NormalSigma): the samples' range-space residual χ², since a hit d off
+// the line at incidence α is d / cos α off in range.
+double TrackResidualChi2(const EkfSlam& f, const WallTrack& t, const Eigen::Vector2d& wall) {
   const Vec2 n = Perp(UnitVector(wall(1)));
-  std::vector<double> out;
+  double chi2 = 0.0;
   for (const PendingWall::Sample& s : t.pending.samples) {
     const StateBlock* clone = f.Find(s.clone_id);
     const Eigen::Vector3d pose = f.mean().segment<3>(clone->offset);
@@ -139,9 +138,9 @@ std::vector<double> TrackResiduals(const EkfSlam& f, const WallTrack& t,
     const Vec2 p = ComputeHitPoint(pose, sensor, s.range_m).point;
     const double sigma = NormalSigma(sensor, s.range_m, MakeBeamRay(pose, sensor).beam_rad, n);
     const double d = WallSignedDistance(wall, p);
-    out.push_back(d * d / (sigma * sigma));
+    chi2 += d * d / (sigma * sigma);
   }
-  return out;
+  return chi2;
 }
 
 // True when every sample's beam meets `wall` at a valid incidence from its free side.
@@ -570,10 +569,7 @@ void ScenarioEstimator::MaintainTracks(ScenarioBranch& branch) {
     // instead, or also gating each point alone, was measured worse: furniture room, seeds
     // 1–12, 9 → 6–8 of 12 seeds meeting every bound.)
     const int dof = static_cast<int>(p.samples.size()) - 2;
-    const std::vector<double> residuals = TrackResiduals(f, *it, candidate->wall);
-    double chi2 = 0.0;
-    for (double r : residuals) chi2 += r;
-    if (chi2 > ChiSquareQuantile(o.track_residual_p, dof)) {
+    if (TrackResidualChi2(f, *it, candidate->wall) > ChiSquareQuantile(o.track_residual_p, dof)) {
       p.samples.erase(p.samples.begin());
       ++it;
       continue;

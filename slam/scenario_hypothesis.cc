@@ -47,6 +47,50 @@ std::vector<CornerSegment> SegmentsOf(const StateBlock& b) {
   return {CornerSegment::kA, CornerSegment::kB};
 }
 
+// One line of the map: a stand-alone wall, or one segment of a corner.
+struct MapLine {
+  const StateBlock* block;
+  CornerSegment segment;           // kA for a wall
+  Eigen::Vector2d wall;            // the canonical line (r, φ), free side on the left
+  Eigen::Matrix<double, 2, 3> J;   // ∂wall/∂(the block's parameters), block->dim columns used
+  Vec2 a, b;                       // observed end points (a corner's: a = the corner point)
+  double direction_rad{0.0};       // a corner segment's direction from its corner point
+};
+
+// The line of segment `seg` of map feature `b` (kA for a wall). For a corner segment on the
+// line of direction δ = φ_c + const through c, r = n(δ)·c:
+//   ∂r/∂(x_c, y_c) = n(δ),  ∂r/∂φ_c = −u(δ)·c,  ∂δ/∂φ_c = 1.
+MapLine MapLineOf(const EkfSlam& f, const StateBlock& b, CornerSegment seg) {
+  if (b.kind == StateKind::kWall) {
+    const Eigen::Vector2d l = f.mean().segment<2>(b.offset);
+    const Vec2 u = UnitVector(l(1)), foot = l(0) * Perp(u);
+    MapLine line{&b, CornerSegment::kA, l, Eigen::Matrix<double, 2, 3>::Zero(),
+                 foot + b.extent_min_m * u, foot + b.extent_max_m * u};
+    line.J.leftCols<2>().setIdentity();
+    return line;
+  }
+  const Eigen::Vector3d c = f.mean().segment<3>(b.offset);
+  const Vec2 cp{c(0), c(1)};
+  const Eigen::Vector2d l = CornerSegmentWall(c, CornerTypeOf(b.kind), seg);
+  const Vec2 u = UnitVector(l(1)), n = Perp(u);
+  const double d_rad = seg == CornerSegment::kA ? c(2) : c(2) + 0.5 * kPi;
+  const double extent = seg == CornerSegment::kA ? b.extent_min_m : b.extent_max_m;
+  MapLine line{&b, seg, l, Eigen::Matrix<double, 2, 3>::Zero(), cp,
+               cp + extent * UnitVector(d_rad), d_rad};
+  line.J << n.x, n.y, -Dot(u, cp), 0.0, 0.0, 1.0;
+  return line;
+}
+
+// Every line of the map in block order (a corner's A before its B).
+std::vector<MapLine> MapLines(const EkfSlam& f) {
+  std::vector<MapLine> out;
+  for (const StateBlock& b : f.blocks()) {
+    if (!IsMapFeature(b)) continue;
+    for (CornerSegment seg : SegmentsOf(b)) out.push_back(MapLineOf(f, b, seg));
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int sensor,
@@ -81,29 +125,19 @@ std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int
     CornerSegment segment;
   };
   std::vector<OpenLine> lines;
-  for (const StateBlock& b : f.blocks()) {
+  for (const MapLine& m : MapLines(f)) {
+    const StateBlock& b = *m.block;
     if (b.kind == StateKind::kWall) {
-      const Eigen::Vector2d wall = f.mean().segment<2>(b.offset);
       // The corner ends W where W's direction leads (W comes in) when the robot heads along W.
-      const bool at_max_end = std::cos(pose(2) - wall(1)) > 0.0;
-      lines.push_back({wall, at_max_end, at_max_end ? b.extent_max_m : b.extent_min_m, b.id,
+      const bool at_max_end = std::cos(pose(2) - m.wall(1)) > 0.0;
+      lines.push_back({m.wall, at_max_end, at_max_end ? b.extent_max_m : b.extent_min_m, b.id,
                        false, CornerSegment::kA});
-    } else if (b.kind != StateKind::kPoseClone && o.chain_corners) {
-      const Eigen::Vector3d corner = f.mean().segment<3>(b.offset);
-      const CornerType type =
-          b.kind == StateKind::kConcaveCorner ? CornerType::kConcave : CornerType::kConvex;
-      for (CornerSegment seg : {CornerSegment::kA, CornerSegment::kB}) {
-        if (branch.closed_segments.contains({b.id, seg})) continue;
-        // The segment runs from c along d; the robot must head along d, to its open end.
-        const double d_rad = seg == CornerSegment::kA ? corner(2) : corner(2) + 0.5 * kPi;
-        if (std::cos(pose(2) - d_rad) <= 0.0) continue;
-        const Eigen::Vector2d wall = CornerSegmentWall(corner, type, seg);
-        const Vec2 u = UnitVector(wall(1));
-        const bool at_max_end = Dot(u, UnitVector(d_rad)) > 0.0;
-        const double extent = seg == CornerSegment::kA ? b.extent_min_m : b.extent_max_m;
-        const Vec2 end = Vec2{corner(0), corner(1)} + extent * UnitVector(d_rad);
-        lines.push_back({wall, at_max_end, Dot(u, end), b.id, true, seg});
-      }
+    } else if (o.chain_corners && !branch.closed_segments.contains({b.id, m.segment})) {
+      // The segment runs from c along d; the robot must head along d, to its open end.
+      if (std::cos(pose(2) - m.direction_rad) <= 0.0) continue;
+      const Vec2 u = UnitVector(m.wall(1));
+      lines.push_back({m.wall, Dot(u, UnitVector(m.direction_rad)) > 0.0, Dot(u, m.b), b.id,
+                       true, m.segment});
     }
   }
   for (const OpenLine& line : lines) {
@@ -175,10 +209,7 @@ std::vector<PredictedHit> PredictHits(const ScenarioBranch& branch, int sensor,
       const Eigen::Vector2d line =
           b.kind == StateKind::kWall
               ? Eigen::Vector2d(f.mean().segment<2>(b.offset))
-              : CornerSegmentWall(f.mean().segment<3>(b.offset),
-                                  b.kind == StateKind::kConcaveCorner ? CornerType::kConcave
-                                                                      : CornerType::kConvex,
-                                  segment);
+              : CornerSegmentWall(f.mean().segment<3>(b.offset), CornerTypeOf(b.kind), segment);
       if (std::abs(WallSignedDistance(line, origin)) > model.max_range_m) continue;
       PredictedHit h;
       h.obs = f.PredictBeam(b.id, segment, sensor, 0.0);
@@ -199,26 +230,12 @@ int InitCorner(ScenarioBranch& branch, const BeamCandidate& c, int sensor, doubl
   const StateBlock* source_ptr = f.Find(c.wall_id);
   if (source_ptr == nullptr) return -1;
   const StateBlock source = *source_ptr;
-  // The known line W and ∂W/∂(source feature): the identity for a wall; for a corner
-  // segment on the line of direction δ = φ_c + k through c, r = n(δ)·c:
-  //   ∂r/∂(x_c, y_c) = n(δ),  ∂r/∂φ_c = −u(δ)·c,  ∂δ/∂φ_c = 1.
-  Eigen::Vector2d wall;
-  Eigen::MatrixXd J_source;
-  Vec2 source_corner{};
-  if (c.from_corner) {
-    const Eigen::Vector3d corner = f.value(c.wall_id);
-    const CornerType type = source.kind == StateKind::kConcaveCorner ? CornerType::kConcave
-                                                                     : CornerType::kConvex;
-    wall = CornerSegmentWall(corner, type, c.source_segment);
-    source_corner = Vec2{corner(0), corner(1)};
-    const Vec2 n = Perp(UnitVector(wall(1)));
-    const double u_dot_c = Dot(UnitVector(wall(1)), source_corner);
-    J_source.resize(2, 3);
-    J_source << n.x, n.y, -u_dot_c, 0.0, 0.0, 1.0;
-  } else {
-    wall = f.value(c.wall_id);
-    J_source = Eigen::Matrix2d::Identity();
-  }
+  // The known line W and ∂W/∂(source feature).
+  const MapLine line =
+      MapLineOf(f, source, c.from_corner ? c.source_segment : CornerSegment::kA);
+  const Eigen::Vector2d wall = line.wall;
+  const Eigen::MatrixXd J_source = line.J.leftCols(source.dim);
+  const Vec2 source_corner = line.a;
   const Eigen::Vector3d pose = f.mean().head<3>();
   const SensorModel& model = f.robot().sensors[sensor];
   const HitPoint hit = ComputeHitPoint(pose, model, range_m);
@@ -271,34 +288,13 @@ bool MappedLineCovers(const EkfSlam& f, const Eigen::Vector2d& wall, double lo, 
                       double max_angle_rad, const ScenarioOptions& o, int exclude_id) {
   const Vec2 u = UnitVector(wall(1)), n = Perp(u);
   const Vec2 mid = wall(0) * n + 0.5 * (lo + hi) * u;
-  struct Piece {
-    Eigen::Vector2d line;
-    Vec2 a, b;  // observed end points
-  };
-  for (const StateBlock& b : f.blocks()) {
-    if (b.id == exclude_id) continue;
-    std::vector<Piece> pieces;
-    if (b.kind == StateKind::kWall) {
-      const Eigen::Vector2d l = f.mean().segment<2>(b.offset);
-      const Vec2 ul = UnitVector(l(1)), foot = l(0) * Perp(ul);
-      pieces.push_back({l, foot + b.extent_min_m * ul, foot + b.extent_max_m * ul});
-    } else if (b.kind != StateKind::kPoseClone) {
-      const Eigen::Vector3d c = f.mean().segment<3>(b.offset);
-      const CornerType type =
-          b.kind == StateKind::kConcaveCorner ? CornerType::kConcave : CornerType::kConvex;
-      const Vec2 cp{c(0), c(1)};
-      pieces.push_back({CornerSegmentWall(c, type, CornerSegment::kA), cp,
-                        cp + b.extent_min_m * UnitVector(c(2))});
-      pieces.push_back({CornerSegmentWall(c, type, CornerSegment::kB), cp,
-                        cp + b.extent_max_m * UnitVector(c(2) + 0.5 * kPi)});
-    }
-    for (const Piece& piece : pieces) {
-      if (std::abs(WrapAngle(piece.line(1) - wall(1))) > max_angle_rad) continue;
-      if (std::abs(WallSignedDistance(piece.line, mid)) > o.duplicate_offset_m) continue;
-      const double ta = Dot(u, piece.a), tb = Dot(u, piece.b);
-      if (hi >= std::min(ta, tb) - o.extent_margin_m && lo <= std::max(ta, tb) + o.extent_margin_m) {
-        return true;
-      }
+  for (const MapLine& piece : MapLines(f)) {
+    if (piece.block->id == exclude_id) continue;
+    if (std::abs(WrapAngle(piece.wall(1) - wall(1))) > max_angle_rad) continue;
+    if (std::abs(WallSignedDistance(piece.wall, mid)) > o.duplicate_offset_m) continue;
+    const double ta = Dot(u, piece.a), tb = Dot(u, piece.b);
+    if (hi >= std::min(ta, tb) - o.extent_margin_m && lo <= std::max(ta, tb) + o.extent_margin_m) {
+      return true;
     }
   }
   return false;
@@ -306,43 +302,14 @@ bool MappedLineCovers(const EkfSlam& f, const Eigen::Vector2d& wall, double lo, 
 
 int FuseCoincidentLines(ScenarioBranch& branch, const ScenarioOptions& o) {
   EkfSlam& f = branch.filter;
-  struct Line {
-    int id;
-    CornerSegment segment;
-    int offset, dim;
-    Eigen::Vector2d wall;          // canonical (r, φ)
-    Eigen::Matrix<double, 2, 3> J;  // ∂wall/∂(feature block), dim columns used
-  };
-  std::vector<Line> lines;
-  for (const StateBlock& b : f.blocks()) {
-    if (b.kind == StateKind::kPoseClone) continue;
-    if (b.kind == StateKind::kWall) {
-      Line l{b.id, CornerSegment::kA, b.offset, 2, f.mean().segment<2>(b.offset),
-             Eigen::Matrix<double, 2, 3>::Zero()};
-      l.J.leftCols<2>().setIdentity();
-      lines.push_back(l);
-      continue;
-    }
-    const Eigen::Vector3d c = f.mean().segment<3>(b.offset);
-    const CornerType type =
-        b.kind == StateKind::kConcaveCorner ? CornerType::kConcave : CornerType::kConvex;
-    const Vec2 cp{c(0), c(1)};
-    for (CornerSegment seg : {CornerSegment::kA, CornerSegment::kB}) {
-      const Eigen::Vector2d wall = CornerSegmentWall(c, type, seg);
-      const Vec2 u = UnitVector(wall(1)), n = Perp(u);
-      Line l{b.id, seg, b.offset, 3, wall, Eigen::Matrix<double, 2, 3>::Zero()};
-      // r = n(δ)·c with δ = φ_c + const: ∂r/∂c = n, ∂r/∂φ_c = −u·c, ∂δ/∂φ_c = 1.
-      l.J << n.x, n.y, -Dot(u, cp), 0.0, 0.0, 1.0;
-      lines.push_back(l);
-    }
-  }
-  int fused = 0;
+  const std::vector<MapLine> lines = MapLines(f);
   for (std::size_t i = 0; i < lines.size(); ++i) {
     for (std::size_t j = i + 1; j < lines.size(); ++j) {
-      const Line& x = lines[i];
-      const Line& y = lines[j];
-      if (x.id == y.id) continue;
-      const auto key = std::make_pair(std::make_pair(x.id, x.segment), std::make_pair(y.id, y.segment));
+      const MapLine& x = lines[i];
+      const MapLine& y = lines[j];
+      if (x.block->id == y.block->id) continue;
+      const auto key = std::make_pair(std::make_pair(x.block->id, x.segment),
+                                      std::make_pair(y.block->id, y.segment));
       if (branch.fused_lines.contains(key)) continue;
       Eigen::Vector2d delta = x.wall - y.wall;
       delta(1) = WrapAngle(delta(1));
@@ -350,8 +317,8 @@ int FuseCoincidentLines(ScenarioBranch& branch, const ScenarioOptions& o) {
       if (std::abs(delta(1)) > o.duplicate_angle_rad) continue;
       if (std::abs(delta(0)) > o.duplicate_offset_m) continue;
       Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, f.state_size());
-      H.middleCols(x.offset, x.dim) += x.J.leftCols(x.dim);
-      H.middleCols(y.offset, y.dim) -= y.J.leftCols(y.dim);
+      H.middleCols(x.block->offset, x.block->dim) += x.J.leftCols(x.block->dim);
+      H.middleCols(y.block->offset, y.block->dim) -= y.J.leftCols(y.block->dim);
       // A perfect constraint, kept regular: a chained corner's direction is the one it
       // came from exactly, so that part of Δ can have no variance at all.
       const double sigma = 1e-5;
@@ -360,14 +327,12 @@ int FuseCoincidentLines(ScenarioBranch& branch, const ScenarioOptions& o) {
       const Eigen::LDLT<Eigen::Matrix2d> ldlt(S);
       if (ldlt.info() != Eigen::Success || (ldlt.vectorD().array() <= 0.0).any()) continue;
       if (delta.dot(ldlt.solve(delta)) > o.merge_wall_chi2) continue;
-      f.ApplyLinearUpdate(H, -delta, R);
+      f.ApplyLinearUpdate(H, -delta, R);  // the blocks (and `lines`) are stale after this
       branch.fused_lines.insert(key);
-      ++branch.lines_fused;
-      ++fused;
-      return fused;  // the lines moved: look again next scan
+      return 1;  // the lines moved: look again next scan
     }
   }
-  return fused;
+  return 0;
 }
 
 namespace {

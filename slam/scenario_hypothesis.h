@@ -73,7 +73,6 @@ struct ScenarioBranch {
   std::set<std::pair<int, CornerSegment>> closed_segments;
   // Pairs of map lines constrained to be one (FuseCoincidentLines), as (id, segment) pairs.
   std::set<std::pair<std::pair<int, CornerSegment>, std::pair<int, CornerSegment>>> fused_lines;
-  int lines_fused{0};
   int walls_initialised{0};
   int corners_initialised{0};
 
@@ -136,7 +135,7 @@ bool MappedLineCovers(const EkfSlam& f, const Eigen::Vector2d& wall, double lo, 
 // of a cabinet) share their line. Wherever the pieces lie: measured over seeds 1–12, fusing
 // only pieces within the 0.5 m association margin of each other was worse in the furniture
 // room (median ATE 6.7 cm) than not fusing (5.1 cm) or fusing all (4.1 cm). At most one
-// pair per call (the lines move); returns the number fused.
+// pair per call (the lines move); returns the number fused (0 or 1).
 int FuseCoincidentLines(ScenarioBranch& branch, const ScenarioOptions& options);
 
 // Maps agree: same feature kinds and counts, and pose and features pairwise within the
