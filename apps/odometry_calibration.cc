@@ -77,8 +77,7 @@ std::pair<double, double> Score(const std::vector<CalibrationWindowError>& windo
                                 double b) {
   double ll = 0.0, normalised = 0.0;
   for (const CalibrationWindowError& w : windows) {
-    // Σ (a|u_i| + b)² = a² Σu_i² + 2ab Σ|u_i| + n b²
-    const double v = a * a * w.sum_u2 + 2.0 * a * b * w.sum_abs_u + w.intervals * b * b;
+    const double v = WindowVariance(w, a, b);
     if (v <= 0.0) return {-std::numeric_limits<double>::infinity(), 0.0};
     const double e2 = w.error_counts * w.error_counts;
     ll += -0.5 * (std::log(2.0 * kPi * v) + e2 / v);
@@ -129,9 +128,8 @@ OdometryCalibration FitOdometryNoise(const std::vector<CalibrationWindowError>& 
   for (std::size_t i = 0; i + 1 < windows.size(); i += 2) {
     const CalibrationWindowError& l = windows[i];
     const CalibrationWindowError& r = windows[i + 1];
-    const double v_l = a * a * l.sum_u2 + 2.0 * a * b * l.sum_abs_u + l.intervals * b * b;
-    const double v_r = a * a * r.sum_u2 + 2.0 * a * b * r.sum_abs_u + r.intervals * b * b;
-    product += l.error_counts * r.error_counts / std::sqrt(v_l * v_r);
+    product += l.error_counts * r.error_counts /
+               std::sqrt(WindowVariance(l, a, b) * WindowVariance(r, a, b));
     ++pairs;
   }
   if (pairs > 0) best.noise.correlation = std::clamp(product / pairs, -0.99, 0.99);

@@ -37,6 +37,12 @@ std::vector<CalibrationWindowError> OdometryWindowErrors(const worlds::RobotDef&
                                                          const RunResult& run, double window_s,
                                                          bool remove_wheel_bias = false);
 
+// The model's variance of a window's summed error under σ_u = a|u| + b:
+//   Σ (a|u_i| + b)² = a² Σu_i² + 2ab Σ|u_i| + n b².
+inline double WindowVariance(const CalibrationWindowError& w, double a, double b) {
+  return a * a * w.sum_u2 + 2.0 * a * b * w.sum_abs_u + w.intervals * b * b;
+}
+
 struct OdometryCalibration {
   slam::OdometryNoise noise;
   int windows{0};

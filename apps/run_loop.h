@@ -58,7 +58,8 @@ struct RunConfig {
   // 5.7 → 1.9, L-room 5.2 → 2.7 with the oracle — but then the pose is conservative (FEJ
   // oracle ANEES 1.97 over ConsistencyTest's 50 runs, under the band [2.36, 3.72]): the
   // calibrated odometry noise also covers each run's unmodelled wheel-radius bias, and the
-  // one-ray model's bias had hidden that. Off by default until the bias is estimated.
+  // one-ray model's bias had hidden that. Off by default: with estimate_wheels as well the
+  // pose is still conservative (ANEES 1.53; README, "Scenario SLAM over seeds").
   bool model_spot{false};
   // The estimator estimates each wheel's radius error (OdometryNoise::wheel_scale_sigma_rel,
   // prior σ = wheel_radius_tolerance_rel, the manufacturing tolerance) and models only the

@@ -240,14 +240,7 @@ void EkfSlam::ApplyUpdate(std::span<const BeamObservation> beams) {
     S(j, j) += beams[j].R;
   }
   S = 0.5 * (S + S.transpose());
-  const Eigen::MatrixXd K = S.ldlt().solve(M.transpose()).transpose();  // M S⁻¹
-  x_.noalias() += K * nu;
-  // Joseph form (I − KH) P (I − KH)ᵀ + K R Kᵀ = P − K Mᵀ − M Kᵀ + K S Kᵀ.
-  const Eigen::MatrixXd KS_minus_M = K * S - M;
-  P_.noalias() += KS_minus_M * K.transpose();
-  P_.noalias() -= K * M.transpose();
-  P_ = 0.5 * (P_ + P_.transpose()).eval();
-  WrapAngles();
+  JosephUpdate(M, S, nu);
 }
 
 void EkfSlam::ApplyLinearUpdate(const Eigen::MatrixXd& H, const Eigen::VectorXd& nu,
@@ -256,8 +249,14 @@ void EkfSlam::ApplyLinearUpdate(const Eigen::MatrixXd& H, const Eigen::VectorXd&
   const Eigen::MatrixXd M = P_ * H.transpose();  // P Hᵀ
   Eigen::MatrixXd S = H * M + R;
   S = 0.5 * (S + S.transpose()).eval();
-  const Eigen::MatrixXd K = S.ldlt().solve(M.transpose()).transpose();
+  JosephUpdate(M, S, nu);
+}
+
+void EkfSlam::JosephUpdate(const Eigen::MatrixXd& M, const Eigen::MatrixXd& S,
+                           const Eigen::VectorXd& nu) {
+  const Eigen::MatrixXd K = S.ldlt().solve(M.transpose()).transpose();  // M S⁻¹
   x_.noalias() += K * nu;
+  // Joseph form (I − KH) P (I − KH)ᵀ + K R Kᵀ = P − K Mᵀ − M Kᵀ + K S Kᵀ.
   const Eigen::MatrixXd KS_minus_M = K * S - M;
   P_.noalias() += KS_minus_M * K.transpose();
   P_.noalias() -= K * M.transpose();

@@ -129,6 +129,8 @@ class EkfSlam {
   const RobotModel& robot() const { return robot_; }
 
  private:
+  // The update given M = P Hᵀ and S = H P Hᵀ + R: gain, mean, Joseph-form covariance.
+  void JosephUpdate(const Eigen::MatrixXd& M, const Eigen::MatrixXd& S, const Eigen::VectorXd& nu);
   void WrapAngles();
 
   RobotModel robot_;

@@ -56,9 +56,8 @@ TEST(OdometryCalibrationTest, ShippedConstantsDescribeTheSimulatorsError) {
   const OdometryCalibration fit = FitOdometryNoise(windows);
   double normalised = 0.0;
   for (const CalibrationWindowError& w : windows) {
-    const double a = kCalibratedOdometryNoise.a_u, b = kCalibratedOdometryNoise.b_u;
     normalised += w.error_counts * w.error_counts /
-                  (a * a * w.sum_u2 + 2 * a * b * w.sum_abs_u + w.intervals * b * b);
+                  WindowVariance(w, kCalibratedOdometryNoise.a_u, kCalibratedOdometryNoise.b_u);
   }
   normalised /= static_cast<double>(windows.size());
   EXPECT_NEAR(normalised, 1.0, 0.4) << "refit: a_u = " << fit.noise.a_u << ", b_u = " << fit.noise.b_u;
