@@ -1,6 +1,6 @@
 // Imports a Raster-to-Vector (R2V, LIFULL HOME'S) vector floor plan as an irslam world.
 //
-// Plan format (`../shared/data/r2v_lifull/README.md`): one element per line, tab-separated,
+// Plan format (`data/r2v_lifull/README.md`): one element per line, tab-separated,
 // `x1 y1 x2 y2 category aux1 aux2` in pixels of the raster image, origin top-left, y down.
 // `wall` lines are wall centre lines, `door` lines are openings lying on top of walls, room
 // labels are small boxes somewhere inside a room, icons are fixture boxes.

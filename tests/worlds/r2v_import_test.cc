@@ -1,5 +1,5 @@
 // Specifies worlds/r2v_import.h: strict plan parsing, the hand-computable import of a small
-// plan, refusals, and the import of all 40 shared real plans.
+// plan, refusals, and the import of all 40 real plans shipped in data/r2v_lifull.
 #include "worlds/r2v_import.h"
 
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@
 namespace irslam::worlds {
 namespace {
 
-const std::string kPlanDir = std::string(IRSLAM_SOURCE_DIR) + "/../shared/data/r2v_lifull";
+const std::string kPlanDir = std::string(IRSLAM_SOURCE_DIR) + "/data/r2v_lifull";
 const std::string kApartmentDir = std::string(IRSLAM_SOURCE_DIR) + "/worlds/apartments";
 
 struct ScaleRow {
