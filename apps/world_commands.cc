@@ -8,10 +8,10 @@
 #include "render/png.h"
 #include "render/renderer.h"
 #include "render/world_preview.h"
-#include "worlds/r2v_import.h"
+#include "worlds/authoring/r2v_import.h"
 #include "worlds/true_map.h"
-#include "worlds/world_generator.h"
-#include "worlds/world_lint.h"
+#include "worlds/authoring/world_generator.h"
+#include "worlds/authoring/world_lint.h"
 #include "worlds/world_loader.h"
 
 namespace irslam::app {

@@ -1,8 +1,13 @@
+# irslam::worlds — the world model: JSON loading and validation, the true map, and the
+# authoring tools in authoring/ (R2V floor-plan importer, apartment generator, lint).
 add_library(irslam_worlds
   polygon.cc
   true_map.cc
   world.cc
   world_loader.cc
+  authoring/r2v_import.cc
+  authoring/world_generator.cc
+  authoring/world_lint.cc
 )
 add_library(irslam::worlds ALIAS irslam_worlds)
 target_link_libraries(irslam_worlds
@@ -13,5 +18,3 @@ target_link_libraries(irslam_worlds
 target_compile_definitions(irslam_worlds PRIVATE BOOST_GEOMETRY_NO_ROBUSTNESS)
 target_compile_features(irslam_worlds PUBLIC cxx_std_20)
 irslam_warnings(irslam_worlds)
-# World authoring (importers, generator, lint) lives in its own list.
-include(${CMAKE_CURRENT_SOURCE_DIR}/authoring.cmake OPTIONAL)

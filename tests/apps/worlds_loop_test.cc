@@ -9,7 +9,7 @@
 #include "apps/run_metrics.h"
 #include "worlds/polygon.h"
 #include "worlds/true_map.h"
-#include "worlds/world_generator.h"
+#include "worlds/authoring/world_generator.h"
 #include "worlds/world_loader.h"
 
 namespace irslam::app {

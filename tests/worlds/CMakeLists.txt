@@ -1,5 +1,10 @@
 irslam_test(NAME worlds_world_loader_test SOURCES world_loader_test.cc LIBS irslam::worlds)
 irslam_test(NAME worlds_true_map_test SOURCES true_map_test.cc LIBS irslam::worlds)
 irslam_test(NAME worlds_polygon_test SOURCES polygon_test.cc LIBS irslam::worlds)
-# World authoring tests (importer, generator, lint) live in their own list.
-include(${CMAKE_CURRENT_SOURCE_DIR}/authoring.cmake OPTIONAL)
+# World authoring (worlds/authoring/): R2V importer, apartment generator, geometry lint.
+irslam_test(NAME authoring_test
+  SOURCES
+    authoring/r2v_import_test.cc
+    authoring/world_generator_test.cc
+    authoring/world_lint_test.cc
+  LIBS irslam::worlds)

@@ -1,4 +1,4 @@
-#include "worlds/r2v_import.h"
+#include "worlds/authoring/r2v_import.h"
 
 #include <algorithm>
 #include <charconv>

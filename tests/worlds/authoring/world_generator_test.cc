@@ -1,6 +1,6 @@
-// Specifies worlds/world_generator.h: generated apartments are valid, connected, lint-clean
-// and reproducible.
-#include "worlds/world_generator.h"
+// Specifies worlds/authoring/world_generator.h: generated apartments are valid, connected,
+// lint-clean and reproducible.
+#include "worlds/authoring/world_generator.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <string>
 
 #include "worlds/true_map.h"
-#include "worlds/world_lint.h"
+#include "worlds/authoring/world_lint.h"
 #include "worlds/world_loader.h"
 
 namespace irslam::worlds {

@@ -1,5 +1,6 @@
-// Specifies worlds/world_lint.h on small constructed worlds whose defects are known by hand.
-#include "worlds/world_lint.h"
+// Specifies worlds/authoring/world_lint.h on small constructed worlds whose defects are known
+// by hand.
+#include "worlds/authoring/world_lint.h"
 
 #include <gtest/gtest.h>
 

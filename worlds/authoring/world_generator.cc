@@ -1,4 +1,4 @@
-#include "worlds/world_generator.h"
+#include "worlds/authoring/world_generator.h"
 
 #include <algorithm>
 #include <cmath>

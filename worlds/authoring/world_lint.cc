@@ -1,4 +1,4 @@
-#include "worlds/world_lint.h"
+#include "worlds/authoring/world_lint.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
-// Specifies worlds/r2v_import.h: strict plan parsing, the hand-computable import of a small
-// plan, refusals, and the import of all 40 real plans shipped in data/r2v_lifull.
-#include "worlds/r2v_import.h"
+// Specifies worlds/authoring/r2v_import.h: strict plan parsing, the hand-computable import
+// of a small plan, refusals, and the import of all 40 real plans shipped in data/r2v_lifull.
+#include "worlds/authoring/r2v_import.h"
 
 #include <gtest/gtest.h>
 
