@@ -1,5 +1,6 @@
 # irslam: the two set-up commands of the README.
 #   make demo   install what is missing, build (Release, build/), run the default scenario into out/demo/
+#               and a 50-run Monte Carlo with its plots into out/demo/mc/
 #   make test   the same set-up, then the whole test suite
 JOBS ?= 2
 MAKEFLAGS += --no-print-directory
@@ -20,6 +21,8 @@ build: configure
 demo: build
 	@$(BUILD)/apps/irslam run $(DEMO_WORLD) --seed 1 --duration 600 --estimator fej \
 	  --association scenario --out out/demo --png out/demo/final.png --video out/demo/run.mp4 \
+	  --overwrite
+	@$(BUILD)/apps/irslam mc $(DEMO_WORLD) --runs 50 --duration 120 --seed 1000 --out out/demo/mc \
 	  --overwrite
 
 test: build

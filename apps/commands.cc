@@ -74,18 +74,32 @@ void RegisterCommands(CLI::App& cli, CommandSet& c) {
   c.mc.run.duration_s = 120.0;
   mc->add_option("--runs", c.mc.runs, "Number of seeds (seed, seed+1, …)")
       ->check(CLI::Range(1, 100000))->capture_default_str();
-  mc->add_option("--estimators", c.mc.estimators, "Estimators to compare (ekf, fej)")
-      ->check(CLI::IsMember({"ekf", "fej", "none"}))->delimiter(',');
+  CLI::Option* estimators = mc->add_option("--estimators", c.mc.estimators,
+                                            "Estimators to compare, each over the same seeds (none, ekf, fej)")
+      ->check(CLI::IsMember({"ekf", "fej", "none"}))->delimiter(',')->capture_default_str();
   mc->add_option("--threads", c.mc.threads, "Worker threads (0 = all cores)")
       ->check(CLI::Range(0, 256))->capture_default_str();
-  mc->callback([&c] {
-    c.chosen = [&c] {
-      // --estimator, when given, narrows the comparison to that one estimator.
-      McOptions o = c.mc;
-      if (o.run.estimator != "none") o.estimators = {o.run.estimator};
-      return McCommand(o);
-    };
+  mc->add_option("--shard", c.mc.shard,
+                 "Run shard I of N (0 <= I < N) of the seeds; combine the shards with mc-merge");
+  mc->add_flag("--keep-runs", c.mc.keep_runs,
+               "Also write every run's own outputs into DIR/runs/<estimator>/seed_<N>/");
+  mc->add_flag("--plots,!--no-plots", c.mc.plots, "Draw the PNG plots (matplotlib); default on");
+  mc->callback([&c, mc, estimators] {
+    c.mc.estimator_given = mc->get_option("--estimator")->count() > 0;
+    c.mc.estimators_given = estimators->count() > 0;
+    c.mc.association_given = mc->get_option("--association")->count() > 0;
+    c.chosen = [&c] { return McCommand(c.mc); };
   });
+
+  CLI::App* merge = cli.add_subcommand(
+      "mc-merge", "Merge the shards of one mc sweep into exactly the single-machine outputs");
+  merge->add_option("SHARDS", c.mc_merge.shard_dirs, "Output directories of `mc --shard I/N`")
+      ->required();
+  merge->add_option("--out", c.mc_merge.out_dir, "Output directory")->required();
+  merge->add_flag("--overwrite", c.mc_merge.overwrite, "Replace outputs that already exist");
+  merge->add_flag("--plots,!--no-plots", c.mc_merge.plots, "Draw the PNG plots (matplotlib); default on");
+  merge->add_flag("-q,--quiet", c.mc_merge.quiet, "No summary lines");
+  merge->callback([&c] { c.chosen = [&c] { return McMergeCommand(c.mc_merge); }; });
 
   CLI::App* imp = cli.add_subcommand("import-r2v", "Import a Raster-to-Vector floor plan as a world file");
   imp->add_option("PLAN", c.import_r2v.plan_path, "R2V annotation (.txt)")->required();

@@ -55,6 +55,19 @@ struct McOptions {
   int runs{50};
   std::vector<std::string> estimators{"fej", "ekf"};
   int threads{0};  // 0 = all cores
+  std::string shard;      // "I/N": this process runs shard I (0 ≤ I < N) of the seeds; "" = all
+  bool keep_runs{false};  // every run's own outputs under DIR/runs/<estimator>/seed_<N>/
+  bool plots{true};
+  // Which of the options the user gave (set by the parser): mc refuses contradictions.
+  bool estimator_given{false}, estimators_given{false}, association_given{false};
+};
+
+struct McMergeOptions {
+  std::vector<std::string> shard_dirs;
+  std::string out_dir;
+  bool overwrite{false};
+  bool plots{true};
+  bool quiet{false};
 };
 
 struct ImportOptions {
@@ -93,6 +106,7 @@ RunConfig MakeRunConfig(const RunOptions& options);
 int ValidateCommand(const ValidateOptions& options);
 int RenderCommand(const RenderOptions& options);
 int McCommand(const McOptions& options);
+int McMergeCommand(const McMergeOptions& options);
 int ImportR2vCommand(const ImportOptions& options);
 int GenerateCommand(const GenerateOptions& options);
 
@@ -102,6 +116,7 @@ struct CommandSet {
   ValidateOptions validate;
   RenderOptions render;
   McOptions mc;
+  McMergeOptions mc_merge;
   ImportOptions import_r2v;
   GenerateOptions generate;
   CalibrateOptions calibrate;

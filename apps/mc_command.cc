@@ -1,40 +1,107 @@
-// `irslam mc`: Monte Carlo over seeds. Writes summary.json with, per estimator, the
-// time-averaged ANEES of the pose, the fraction of steps inside the two-sided 95 %
-// chi-square band of χ²_{3N}/N, the band, and each metric's mean and spread (SPEC §6, §8).
+// `irslam mc` and `irslam mc-merge`: Monte Carlo over seeds (SPEC §6, §8). mc writes runs.csv
+// (one row per run and estimator), the mergeable per-step sums (shard/), and for a whole
+// sweep summary.json, nees.csv (ANEES(k) with its 95 % χ² band), errors.csv and the plots;
+// `--shard I/N` runs one block of the seeds, and mc-merge turns the N shard directories into
+// the same bytes the whole sweep writes on one machine (timing.json aside).
 #include <algorithm>
-#include <cmath>
+#include <chrono>
 #include <cstdio>
-#include <fstream>
-#include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
 
 #include "apps/commands.h"
+#include "apps/file_hash.h"
+#include "apps/mc_report.h"
 #include "apps/monte_carlo.h"
 #include "apps/output_guard.h"
 #include "apps/progress_bar.h"
+#include "apps/run_outputs.h"
+#include "apps/tum_trajectory.h"
 #include "worlds/true_map.h"
 #include "worlds/world_loader.h"
 
 namespace irslam::app {
 namespace {
 
+namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
-ordered_json Spread(const std::vector<double>& v) {
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  const double mean = v.empty() ? 0.0 : sum / static_cast<double>(v.size());
-  double ss = 0.0;
-  for (double x : v) ss += (x - mean) * (x - mean);
-  const double sd = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
-  return {{"mean", mean},
-          {"std", sd},
-          {"min", v.empty() ? 0.0 : *std::min_element(v.begin(), v.end())},
-          {"max", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())}};
+// The estimators to compare: --estimators, or --estimator as a list of one. Both at once,
+// repeats, and scenario association with no estimator that associates are refused.
+std::vector<std::string> ResolveEstimators(const McOptions& o) {
+  if (o.estimator_given && o.estimators_given) {
+    throw UsageError("mc: give either --estimator " + o.run.estimator +
+                     " or --estimators (a list), not both");
+  }
+  const std::vector<std::string> list =
+      o.estimator_given ? std::vector<std::string>{o.run.estimator} : o.estimators;
+  if (list.empty()) throw UsageError("mc: --estimators: expected at least one of none, ekf, fej");
+  std::set<std::string> seen;
+  for (const std::string& e : list) {
+    if (!seen.insert(e).second) throw UsageError("mc: --estimators: " + e + " is listed twice");
+  }
+  if (o.association_given && o.run.association == "scenario" && seen == std::set<std::string>{"none"}) {
+    throw UsageError("mc: --association scenario needs an estimator that associates (ekf or fej); "
+                     "--estimators is only 'none' (dead reckoning)");
+  }
+  return list;
 }
 
-ordered_json AneesJson(const AneesSummary& a) {
-  return {{"mean", a.mean}, {"in_band_fraction", a.in_band_fraction}, {"band", {a.band.lower, a.band.upper}}};
+// "I/N" → (I, N). 0 ≤ I < N ≤ runs.
+std::pair<int, int> ParseShard(const std::string& text, int runs) {
+  if (text.empty()) return {0, 1};
+  static const std::regex pattern(R"(([0-9]{1,6})/([0-9]{1,6}))");
+  std::smatch m;
+  const std::string usage = "--shard " + text + ": expected I/N with 0 <= I < N, e.g. --shard 0/4 … 3/4";
+  if (!std::regex_match(text, m, pattern)) throw UsageError(usage);
+  const int i = std::stoi(m[1].str()), n = std::stoi(m[2].str());
+  if (n < 1 || i >= n) throw UsageError(usage);
+  if (n > runs) {
+    throw UsageError("--shard " + text + ": " + std::to_string(n) + " shards for " +
+                     std::to_string(runs) + " runs would leave shards empty; use at most --runs shards");
+  }
+  return {i, n};
+}
+
+// Every option of the sweep that changes a result, with its unit in the key, and the world's
+// path and SHA-256. Shards of one sweep must agree on all of it (but the path).
+std::string SweepConfigJson(const McOptions& o, const worlds::World& world) {
+  const RunOptions& r = o.run;
+  ordered_json j;
+  j["world"] = {{"path", r.world_path}, {"sha256", Sha256OfFile(r.world_path)}, {"name", world.name}};
+  j["duration_s"] = r.duration_s;
+  j["physics_rate_hz"] = r.physics_rate_hz;
+  ordered_json controller = {{"kind", r.controller},
+                             {"follow_distance_m", r.follow_distance_m},
+                             {"speed_m_s", r.speed_m_s}};
+  if (!r.script_path.empty()) {
+    controller["script"] = {{"path", r.script_path}, {"sha256", Sha256OfFile(r.script_path)}};
+  }
+  j["controller"] = controller;
+  j["association"] = r.association;
+  j["wheel_tolerance_rel"] = r.wheel_tolerance;
+  j["model_spot"] = r.model_spot;
+  j["estimate_wheels"] = r.estimate_wheels;
+  j["odometry_noise"] = r.odometry_noise.size() == 2
+                            ? ordered_json{{"a_u", r.odometry_noise[0]}, {"b_u", r.odometry_noise[1]}}
+                            : ordered_json("calibrated");
+  return j.dump();
+}
+
+std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// A whole sweep's report, from the files just written: every figure is computed from the
+// same text a merge reads, so a merged sweep and a single-machine one agree byte for byte.
+void Report(const fs::path& dir, bool plots, const std::string& python, bool quiet) {
+  const McShard whole = ReadShard(dir);
+  WriteReport(dir, whole);
+  if (plots) WritePlots(dir, python);
+  if (!quiet) std::printf("%s", ReportLines(whole).c_str());
 }
 
 }  // namespace
@@ -42,65 +109,84 @@ ordered_json AneesJson(const AneesSummary& a) {
 int McCommand(const McOptions& o) {
   const worlds::World world = worlds::LoadWorld(o.run.world_path);
   const worlds::TrueMap true_map = worlds::ComputeTrueMap(world);
-  PrepareOutputDir(o.run.out_dir, {"summary.json"}, o.run.overwrite);
+  const std::vector<std::string> estimators = ResolveEstimators(o);
+  const auto [shard_index, shard_count] = ParseShard(o.shard, o.runs);
+  const bool whole = shard_count == 1;
 
-  ordered_json summary;
-  summary["world"] = world.name;
-  summary["runs"] = o.runs;
-  summary["first_seed"] = o.run.seed;
-  summary["duration_s"] = o.run.duration_s;
-  summary["controller"] = o.run.controller;
-  summary["association"] = o.run.association;
-  ordered_json per_estimator;
-  for (const std::string& estimator : o.estimators) {
+  McShard shard;
+  shard.sweep.world_name = world.name;
+  shard.sweep.estimators = estimators;
+  shard.sweep.first_seed = o.run.seed;
+  shard.sweep.runs = o.runs;
+  shard.sweep.anees_skip_steps = AneesSkipSteps(world);
+  shard.sweep.config_json = SweepConfigJson(o, world);
+  shard.index = shard_index;
+  shard.count = shard_count;
+  shard.seeds = ShardSeeds(o.run.seed, o.runs, shard_index, shard_count);
+
+  std::vector<std::string> outputs = ShardOutputs(estimators);
+  if (whole) outputs = Concat(outputs, ReportOutputs(estimators, o.plots));
+  if (o.keep_runs) outputs.push_back("runs");
+  PrepareOutputDir(o.run.out_dir, outputs, o.run.overwrite);
+  const std::string python = whole && o.plots ? FindPlotPython() : "";
+  const fs::path dir(o.run.out_dir);
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::map<std::string, std::vector<McRow>> rows;
+  for (const std::string& estimator : estimators) {
     RunOptions run_options = o.run;
     run_options.estimator = estimator;
     const RunConfig config = MakeRunConfig(run_options);
+    McEstimatorPart& part = shard.parts[estimator];
+    std::map<std::uint64_t, McRow> by_seed;
+    std::mutex mutex;
     ProgressBar bar("mc " + estimator, !o.run.quiet && ProgressBar::StderrIsTerminal());
-    const MonteCarloResult mc = RunMonteCarlo(world, true_map, config, o.runs, o.threads,
-                                              [&bar](double f) { bar.Update(f); });
+    RunSeeds(world, config, shard.seeds, o.threads, [&](const RunConfig& c, const RunResult& result) {
+      const RunMetrics metrics = ComputeMetrics(world, true_map, c, result);
+      if (o.keep_runs) {
+        const fs::path run_dir = dir / "runs" / estimator / ("seed_" + std::to_string(c.seed));
+        fs::create_directories(run_dir);
+        WriteMetrics(run_dir / "metrics.json", metrics);
+        WriteTrajectoryCsv(run_dir / "trajectory.csv", result, world.robot.sensors.size());
+        WriteMapJson(run_dir / "map.json", result, c);
+        WriteTumTrajectories(run_dir, result);
+      }
+      McRow row = MakeRow(estimator, metrics);
+      std::lock_guard<std::mutex> lock(mutex);
+      part.series.AddRun(result.steps);  // exact sums: the order runs finish in does not matter
+      if (c.seed == shard.sweep.first_seed) part.first_run = ErrorSeries(c.seed, result.steps);
+      by_seed[c.seed] = std::move(row);
+      shard.timing.simulated_s += metrics.duration_s;
+    }, [&bar](double f) { bar.Update(f); });
     bar.Finish();
-
-    ordered_json e;
-    e["anees_pose_mean"] = mc.pose.mean;
-    e["anees_pose_in_band_fraction"] = mc.pose.in_band_fraction;
-    e["anees_band"] = {mc.pose.band.lower, mc.pose.band.upper};
-    e["anees_position"] = AneesJson(mc.position);
-    e["anees_heading"] = AneesJson(mc.heading);
-    e["anees_skipped_s"] = mc.skipped_s;
-    std::map<std::string, std::vector<double>> columns;
-    for (const RunMetrics& m : mc.metrics) {
-      columns["distance_m"].push_back(m.distance_m);
-      columns["realtime_factor"].push_back(m.realtime_factor);
-      columns["odometry.ate_rmse_m"].push_back(m.odometry.ate_rmse_m);
-      columns["odometry.final_position_error_m"].push_back(m.odometry.final_position_error_m);
-      columns["odometry.final_heading_error_rad"].push_back(m.odometry.final_heading_error_rad);
-      if (!m.slam) continue;
-      columns["slam.ate_rmse_m"].push_back(m.slam->ate_rmse_m);
-      columns["slam.final_position_error_m"].push_back(m.slam->final_position_error_m);
-      columns["slam.final_heading_error_rad"].push_back(m.slam->final_heading_error_rad);
-      columns["slam.anees_pose"].push_back(m.slam->mean_nees_pose);
-      columns["slam.map.walls_found"].push_back(m.map.walls_found);
-      columns["slam.map.walls_spurious"].push_back(m.map.walls_spurious);
-      columns["slam.map.wall_angle_rmse_rad"].push_back(m.map.wall_angle_rmse_rad);
-      columns["slam.map.wall_offset_rmse_m"].push_back(m.map.wall_offset_rmse_m);
-      columns["slam.map.corners_found"].push_back(m.map.corners_found);
-    }
-    ordered_json metrics;
-    for (const auto& [name, values] : columns) metrics[name] = Spread(values);
-    e["metrics"] = metrics;
-    per_estimator[estimator] = e;
-    if (!o.run.quiet) {
-      std::printf("%s: %d runs x %.0f s: ANEES(pose) %.2f, band [%.2f, %.2f], %.0f%% of steps inside\n",
-                  estimator.c_str(), o.runs, o.run.duration_s, mc.pose.mean, mc.pose.band.lower,
-                  mc.pose.band.upper, 100.0 * mc.pose.in_band_fraction);
-    }
+    for (auto& [seed, row] : by_seed) shard.rows.push_back(std::move(row));
   }
-  summary["estimators"] = per_estimator;
-  const std::filesystem::path path = std::filesystem::path(o.run.out_dir) / "summary.json";
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw UsageError(path.string() + ": cannot open for writing");
-  out << summary.dump(2) << "\n";
+  shard.timing.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  WriteShard(dir, shard);
+  if (whole) {
+    Report(dir, o.plots, python, o.run.quiet);
+  } else if (!o.run.quiet) {
+    std::printf("mc shard %d/%d: %zu seeds x %zu estimators into %s; merge the %d shards with "
+                "irslam mc-merge\n",
+                shard_index, shard_count, shard.seeds.size(), estimators.size(),
+                o.run.out_dir.c_str(), shard_count);
+  }
+  return 0;
+}
+
+int McMergeCommand(const McMergeOptions& o) {
+  std::vector<McShard> shards;
+  for (const std::string& d : o.shard_dirs) shards.push_back(ReadShard(d));
+  McShard merged = MergeShards(std::move(shards));
+  PrepareOutputDir(o.out_dir,
+                   Concat(ShardOutputs(merged.sweep.estimators),
+                          ReportOutputs(merged.sweep.estimators, o.plots)),
+                   o.overwrite);
+  const std::string python = o.plots ? FindPlotPython() : "";
+  WriteShard(o.out_dir, merged);
+  Report(o.out_dir, o.plots, python, o.quiet);
   return 0;
 }
 

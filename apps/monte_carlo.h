@@ -1,21 +1,30 @@
-// Monte Carlo over seeds, in parallel over the machine's cores: ANEES(k) of the pose against
-// its two-sided 95 % chi-square band (SPEC §6) and the spread of every run metric.
+// Monte Carlo over seeds, in parallel over the machine's cores: each run's result goes to a
+// sink (files, exact per-step sums), and ANEES(k) of the pose is checked against its
+// two-sided 95 % chi-square band (SPEC §6).
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "apps/mc_sums.h"
 #include "apps/run_metrics.h"
 #include "slam/chi_square.h"
 
 namespace irslam::app {
 
-struct AneesSummary {
-  double mean{0.0};              // time average of ANEES(k)
-  double in_band_fraction{0.0};  // share of steps k with ANEES(k) inside the band
-  slam::ChiSquareBand band;
-};
+// Gets each finished run, from the worker threads and possibly several at once: the sink
+// synchronises whatever it shares.
+using RunSink = std::function<void(const RunConfig& config, const RunResult& result)>;
+
+// Runs `config` once for each seed of `seeds` (config.seed is replaced) with `threads`
+// workers (0 = all cores). `progress` is called with the completed fraction (serialised). The
+// first exception a run or the sink throws is rethrown here once the workers have stopped.
+void RunSeeds(const worlds::World& world, const RunConfig& config,
+              const std::vector<std::uint64_t>& seeds, int threads, const RunSink& sink,
+              const std::function<void(double)>& progress = {});
 
 struct MonteCarloResult {
   int runs{0};
@@ -25,9 +34,12 @@ struct MonteCarloResult {
 };
 
 // Runs seeds config.seed, config.seed + 1, … (runs of them) with `threads` workers
-// (0 = all cores). `progress` is called with the completed fraction (serialised).
+// (0 = all cores) and summarises them. `progress` is called with the completed fraction.
 MonteCarloResult RunMonteCarlo(const worlds::World& world, const worlds::TrueMap& true_map,
                                const RunConfig& config, int runs, int threads,
                                const std::function<void(double)>& progress = {});
+
+// The number of leading steps ANEES leaves out (kAneesSkip_s at the world's encoder rate).
+std::size_t AneesSkipSteps(const worlds::World& world);
 
 }  // namespace irslam::app

@@ -11,6 +11,7 @@
 #include "apps/run_metrics.h"
 #include "apps/run_outputs.h"
 #include "apps/scene_builder.h"
+#include "apps/tum_trajectory.h"
 #include "render/frame_clock.h"
 #include "render/png.h"
 #include "render/render_error.h"
@@ -102,7 +103,9 @@ int RunCommand(const RunOptions& o) {
 
   // Every output is checked before the run starts, so a bad path or a missing ffmpeg costs
   // nothing.
-  PrepareOutputDir(o.out_dir, kRunOutputs, o.overwrite);
+  std::vector<std::string> outputs = kRunOutputs;
+  outputs.insert(outputs.end(), kTumOutputs.begin(), kTumOutputs.end());
+  PrepareOutputDir(o.out_dir, outputs, o.overwrite);
   if (!o.png_path.empty()) CheckWritableFile(o.png_path, o.overwrite);
   if (!o.frames_dir.empty()) PrepareOutputDir(o.frames_dir, {"frame_000000.png"}, o.overwrite);
   std::unique_ptr<render::VideoWriter> video;
@@ -167,6 +170,7 @@ int RunCommand(const RunOptions& o) {
   WriteMetrics(dir / "metrics.json", metrics);
   WriteTrajectoryCsv(dir / "trajectory.csv", result, world.robot.sensors.size());
   WriteMapJson(dir / "map.json", result, config);
+  WriteTumTrajectories(dir, result);
   if (!o.quiet) std::printf("%s\n", SummaryLine(metrics).c_str());
   return 0;
 }

@@ -8,6 +8,7 @@ packages=(
   build-essential cmake pkg-config
   libbox2d-dev libeigen3-dev libosmesa6-dev libstb-dev nlohmann-json3-dev
   libcli11-dev libboost-dev libgtest-dev libgmock-dev libbenchmark-dev ffmpeg
+  libssl-dev python3-matplotlib parallel
 )
 
 missing=()
