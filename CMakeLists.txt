@@ -39,6 +39,9 @@ add_subdirectory(slam)
 add_subdirectory(render)
 add_subdirectory(apps)
 
+# `cmake --install`: headers, libraries, the program and a CMake package (find_package(irslam)).
+include(IrslamInstall)
+
 if(IRSLAM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

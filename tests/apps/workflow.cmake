@@ -8,3 +8,8 @@ irslam_test(NAME apps_workflow_test
 target_include_directories(apps_workflow_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(apps_workflow_test PRIVATE IRSLAM_EXE="$<TARGET_FILE:irslam>")
 add_dependencies(apps_workflow_test irslam)
+
+# The library as a package (cmake/IrslamInstall.cmake): an out-of-tree example builds against
+# `cmake --install` output and runs.
+add_test(NAME InstallPackageTest.OutOfTreeExampleBuildsAgainstTheInstalledPackage
+  COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/install_package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
