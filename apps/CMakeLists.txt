@@ -18,6 +18,8 @@ add_library(irslam_app
   mc_sums.cc
   mc_report.cc
   file_hash.cc
+  cli_hints.cc
+  version.cc
 )
 add_library(irslam::app ALIAS irslam_app)
 target_link_libraries(irslam_app
@@ -33,6 +35,15 @@ file(READ ${IRSLAM_MC_PLOTS_PY} IRSLAM_MC_PLOTS_SCRIPT)
 configure_file(mc_plots_script.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/irslam_mc_plots_script.h @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${IRSLAM_MC_PLOTS_PY})
 target_include_directories(irslam_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# The version: `git describe` of the tree at every build (apps/version.h).
+add_custom_target(irslam_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/irslam_version.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/IrslamVersion.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/irslam_version.h
+  COMMENT "irslam version from git describe")
+add_dependencies(irslam_app irslam_version)
 
 add_executable(irslam main.cc)
 target_link_libraries(irslam PRIVATE irslam::app)

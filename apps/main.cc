@@ -7,8 +7,10 @@
 #include <iostream>
 #include <string>
 
+#include "apps/cli_hints.h"
 #include "apps/commands.h"
 #include "apps/output_guard.h"
+#include "apps/version.h"
 #include "worlds/world_error.h"
 
 int main(int argc, char** argv) {
@@ -16,6 +18,7 @@ int main(int argc, char** argv) {
   CLI::App cli{"irslam — physics-grounded testbed for Scenario Based SLAM with two IR range finders"};
   cli.require_subcommand(1);
   cli.set_help_all_flag("--help-all", "Help for every subcommand");
+  cli.set_version_flag("--version", VersionLine(), "The version and the git commit it was built from");
 
   CommandSet commands;
   RegisterCommands(cli, commands);
@@ -26,8 +29,11 @@ int main(int argc, char** argv) {
     return cli.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return cli.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return cli.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "irslam: " << e.what() << "\n(run 'irslam --help' or 'irslam SUBCOMMAND --help')\n";
+    std::cerr << "irslam: " << e.what() << "\n" << DidYouMean(cli)
+              << "(run 'irslam --help' or 'irslam SUBCOMMAND --help')\n";
     return 2;
   }
 
