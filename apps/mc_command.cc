@@ -147,6 +147,7 @@ int McCommand(const McOptions& o) {
         const fs::path run_dir = dir / "runs" / estimator / ("seed_" + std::to_string(c.seed));
         fs::create_directories(run_dir);
         WriteMetrics(run_dir / "metrics.json", metrics);
+        WriteTiming(run_dir / "timing.json", metrics);
         WriteTrajectoryCsv(run_dir / "trajectory.csv", result, world.robot.sensors.size());
         WriteMapJson(run_dir / "map.json", result, c);
         WriteTumTrajectories(run_dir, result);

@@ -168,6 +168,7 @@ int RunCommand(const RunOptions& o) {
   const RunMetrics metrics = ComputeMetrics(world, true_map, config, result);
   const std::filesystem::path dir(o.out_dir);
   WriteMetrics(dir / "metrics.json", metrics);
+  WriteTiming(dir / "timing.json", metrics);
   WriteTrajectoryCsv(dir / "trajectory.csv", result, world.robot.sensors.size());
   WriteMapJson(dir / "map.json", result, config);
   WriteTumTrajectories(dir, result);

@@ -79,8 +79,6 @@ std::string MetricsToJson(const RunMetrics& m) {
   j["seed"] = m.seed;
   j["duration_s"] = Round(m.duration_s);
   j["physics_steps"] = m.physics_steps;
-  j["wall_time_s"] = Round(m.wall_time_s, 3);
-  j["realtime_factor"] = Round(m.realtime_factor, 1);
   j["distance_m"] = Round(m.distance_m);
   j["bumps"] = m.bumps;
   j["boundary_seen_fraction"] = Round(m.boundary_seen_fraction);
@@ -138,6 +136,15 @@ std::string MetricsToJson(const RunMetrics& m) {
 void WriteMetrics(const std::filesystem::path& path, const RunMetrics& metrics) {
   std::ofstream out = OpenOut(path);
   out << MetricsToJson(metrics);
+}
+
+void WriteTiming(const std::filesystem::path& path, const RunMetrics& m) {
+  ordered_json j;
+  j["wall_time_s"] = Round(m.wall_time_s, 3);
+  j["realtime_factor"] = Round(m.realtime_factor, 1);
+  j["note"] = "wall-clock figures: they differ between runs of the same configuration (the other files do not)";
+  std::ofstream out = OpenOut(path);
+  out << j.dump(2) << "\n";
 }
 
 void WriteTrajectoryCsv(const std::filesystem::path& path, const RunResult& result,

@@ -1,4 +1,4 @@
-// Writes a run's files (SPEC §8): metrics.json, trajectory.csv, map.json.
+// Writes a run's files (SPEC §8): metrics.json, trajectory.csv, map.json, timing.json.
 #pragma once
 
 #include <filesystem>
@@ -10,10 +10,13 @@
 namespace irslam::app {
 
 inline const std::vector<std::string> kRunOutputs = {"metrics.json", "trajectory.csv",
-                                                     "map.json"};
+                                                     "map.json", "timing.json"};
 
 std::string MetricsToJson(const RunMetrics& metrics);
 void WriteMetrics(const std::filesystem::path& path, const RunMetrics& metrics);
+// timing.json: wall time and real-time factor, kept out of metrics.json so that every other
+// output of a run is byte-identical for the same configuration.
+void WriteTiming(const std::filesystem::path& path, const RunMetrics& metrics);
 void WriteTrajectoryCsv(const std::filesystem::path& path, const RunResult& result,
                         std::size_t num_sensors);
 void WriteMapJson(const std::filesystem::path& path, const RunResult& result,

@@ -5,6 +5,7 @@ irslam_test(NAME apps_workflow_test
           ${CMAKE_CURRENT_LIST_DIR}/mc_sums_test.cc
           ${CMAKE_CURRENT_LIST_DIR}/mc_command_test.cc
           ${CMAKE_CURRENT_LIST_DIR}/cli_hints_test.cc
+          ${CMAKE_CURRENT_LIST_DIR}/reproducibility_test.cc
   LIBS irslam::app)
 target_include_directories(apps_workflow_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(apps_workflow_test PRIVATE IRSLAM_EXE="$<TARGET_FILE:irslam>")
