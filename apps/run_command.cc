@@ -87,8 +87,12 @@ RunConfig MakeRunConfig(const RunOptions& o) {
   } else if (!o.script_path.empty()) {
     throw UsageError("--script is only used with --controller script");
   }
-  config.estimator = o.estimator;
-  config.association = o.association;
+  try {
+    config.estimator = ParseEstimatorKind(o.estimator);
+    config.association = ParseAssociationKind(o.association);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--") + e.what());
+  }
   config.wheel_radius_tolerance_rel = o.wheel_tolerance;
   config.model_spot = o.model_spot;
   config.estimate_wheels = o.estimate_wheels;
@@ -126,8 +130,9 @@ int RunCommand(const RunOptions& o) {
     ro.width_px = o.width;
     ro.height_px = o.height;
     renderer = std::make_unique<render::Renderer>(ro);
-    scenes = std::make_unique<SceneBuilder>(world, config.estimator,  // LoadWorld fills in sensors
-                                            config.association == "scenario");
+    scenes = std::make_unique<SceneBuilder>(  // LoadWorld fills in the sensors
+        world, config.estimator != EstimatorKind::kNone,
+        config.association == AssociationKind::kScenario);
   }
   if (!o.video_path.empty()) {
     render::VideoOptions vo;

@@ -5,7 +5,9 @@
 #include <cmath>
 
 #include "core/random.h"
-#include "slam/scenario_estimator.h"
+#include "slam/dead_reckoning.h"
+#include "slam/oracle_ekf.h"
+#include "slam/scenario/scenario_estimator.h"
 #include "worlds/true_map.h"
 
 namespace irslam::app {
@@ -29,9 +31,39 @@ constexpr double kCornerSeenRadius_m = 0.5;
 
 }  // namespace
 
+std::string_view Name(EstimatorKind kind) {
+  switch (kind) {
+    case EstimatorKind::kNone: return "none";
+    case EstimatorKind::kEkf: return "ekf";
+    case EstimatorKind::kFej: return "fej";
+  }
+  return "?";
+}
+
+std::string_view Name(AssociationKind kind) {
+  return kind == AssociationKind::kOracle ? "oracle" : "scenario";
+}
+
+EstimatorKind ParseEstimatorKind(std::string_view name) {
+  for (EstimatorKind k : {EstimatorKind::kNone, EstimatorKind::kEkf, EstimatorKind::kFej}) {
+    if (name == Name(k)) return k;
+  }
+  throw std::invalid_argument("estimator \"" + std::string(name) +
+                              "\": expected one of none, ekf, fej");
+}
+
+AssociationKind ParseAssociationKind(std::string_view name) {
+  for (AssociationKind k : {AssociationKind::kOracle, AssociationKind::kScenario}) {
+    if (name == Name(k)) return k;
+  }
+  throw std::invalid_argument("association \"" + std::string(name) +
+                              "\": expected one of oracle, scenario");
+}
+
 slam::EstimatorDef MakeEstimatorDef(const worlds::World& world, const RunConfig& config) {
   slam::EstimatorDef def;
-  def.jacobians = config.estimator == "ekf" ? "standard" : "fej";
+  def.jacobians = config.estimator == EstimatorKind::kEkf ? slam::JacobianMode::kStandard
+                                                          : slam::JacobianMode::kFej;
   def.robot.wheel_radius_m = world.robot.wheel_radius_m;
   def.robot.wheel_base_m = world.robot.wheel_base_m;
   def.robot.counts_per_rev = world.robot.encoder_counts_per_rev;
@@ -72,8 +104,8 @@ RunResult Run(const worlds::World& world, const RunConfig& config, const StepObs
   const slam::EstimatorDef est_def = MakeEstimatorDef(sim.world(), config);
   std::unique_ptr<slam::Estimator> dead_reckoning = slam::MakeDeadReckoning(est_def);
   std::unique_ptr<slam::Estimator> estimator;
-  if (config.estimator != "none") {
-    if (config.association == "oracle") {
+  if (config.estimator != EstimatorKind::kNone) {
+    if (config.association == AssociationKind::kOracle) {
       estimator = slam::MakeOracleEkf(est_def, MakeTopology(sim.true_map()));
     } else {
       estimator = slam::MakeScenarioEkf(est_def);
@@ -119,7 +151,8 @@ RunResult Run(const worlds::World& world, const RunConfig& config, const StepObs
         }
       }
       if (estimator) {
-        estimator->Update(frame.ranges, config.association == "oracle" ? &labels : nullptr);
+        estimator->Update(frame.ranges,
+                          config.association == AssociationKind::kOracle ? &labels : nullptr);
       }
     }
 
@@ -148,9 +181,7 @@ RunResult Run(const worlds::World& world, const RunConfig& config, const StepObs
   if (estimator) {
     result.map = estimator->map();
     result.counters = estimator->counters();
-    if (const auto* scenario = dynamic_cast<const slam::ScenarioEstimator*>(estimator.get())) {
-      result.decisions = scenario->decisions();
-    }
+    result.decisions = estimator->decisions();
   }
   result.physics_steps = sim.physics_steps();
   result.distance_m = sim.distance_m();

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/pose2.h"
@@ -15,7 +16,7 @@
 #include "engine/controller.h"
 #include "engine/simulation.h"
 #include "slam/estimator.h"
-#include "slam/scenario_hypothesis.h"
+#include "slam/estimator_def.h"
 #include "worlds/world.h"
 
 namespace irslam::app {
@@ -36,6 +37,16 @@ inline constexpr slam::OdometryNoise kCalibratedOdometryNoise{0.0299, 0.0066};
 // run's radius error (median over its 5 s windows) out of the count error before the fit;
 // there the wheels' white errors correlate with ρ = 0.573 (common-mode slip).
 inline constexpr slam::OdometryNoise kCalibratedWhiteOdometryNoise{0.0212, 0.0008, 0.0, 0.573};
+
+// Which estimator runs beside dead reckoning, and how it associates beams with features.
+enum class EstimatorKind { kNone, kEkf, kFej };  // "none" | "ekf" | "fej"
+enum class AssociationKind { kOracle, kScenario };  // "oracle" | "scenario"
+
+std::string_view Name(EstimatorKind kind);
+std::string_view Name(AssociationKind kind);
+// The kind a name stands for; throws std::invalid_argument naming the valid names otherwise.
+EstimatorKind ParseEstimatorKind(std::string_view name);
+AssociationKind ParseAssociationKind(std::string_view name);
 
 // Everything that defines a run besides the world.
 struct RunConfig {
@@ -67,8 +78,8 @@ struct RunConfig {
   // set.
   bool estimate_wheels{false};
   engine::ControllerDef controller{};
-  std::string estimator{"none"};     // none | ekf | fej
-  std::string association{"oracle"};  // oracle | scenario
+  EstimatorKind estimator{EstimatorKind::kNone};
+  AssociationKind association{AssociationKind::kOracle};
 };
 
 // Upper triangle of a symmetric 3×3 covariance: xx, xy, xθ, yy, yθ, θθ.
@@ -116,8 +127,8 @@ struct RunResult {
   // Ground-truth label (true wall index, −1: clutter or nothing) per scan and sensor, in the
   // order scans were given to the estimator; valid readings only (others −2).
   std::vector<std::vector<int>> scan_labels;
-  // Scenario association only: the committed decision of every valid beam.
-  std::vector<slam::BeamDecision> decisions;  // what the estimator did with the beams
+  // What the estimator decided each valid beam was (association estimators; else empty).
+  std::vector<slam::BeamDecision> decisions;
 };
 
 // Runs `config` in `world`. `progress` gets the completed fraction now and then.

@@ -115,15 +115,15 @@ RunMetrics ComputeMetrics(const worlds::World& world, const worlds::TrueMap& tru
     est.push_back({s.time_s, s.truth, s.estimate, ToMatrix(s.estimate_cov)});
   }
   m.odometry = slam::EvaluateTrajectory(dr, kAneesSkip_s);
-  if (config.estimator != "none") {
+  if (config.estimator != EstimatorKind::kNone) {
     m.slam = slam::EvaluateTrajectory(est, kAneesSkip_s);
-    m.estimator = config.estimator;
-    m.association = config.association;
+    m.estimator = Name(config.estimator);
+    m.association = Name(config.association);
     m.hypotheses_max = result.hypotheses_max;
     m.map = slam::EvaluateMap(result.map,
                               MakeTrueMapRef(true_map, result.wall_seen, result.corner_seen));
     m.counters = result.counters;
-    if (config.association == "scenario") m.confusion = ScoreDecisions(result, true_map);
+    if (config.association == AssociationKind::kScenario) m.confusion = ScoreDecisions(result, true_map);
   }
   return m;
 }

@@ -1,12 +1,13 @@
 // The numbers every run reports (SPEC §6, §8), computed from a RunResult and ground truth
-// with the evaluation of slam/evaluation.h.
+// with the evaluation of slam/trajectory_evaluation.h and slam/map_evaluation.h.
 #pragma once
 
 #include <optional>
 #include <string>
 
 #include "apps/run_loop.h"
-#include "slam/evaluation.h"
+#include "slam/map_evaluation.h"
+#include "slam/trajectory_evaluation.h"
 #include "worlds/true_map.h"
 
 namespace irslam::app {

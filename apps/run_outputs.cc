@@ -195,8 +195,8 @@ void WriteTrajectoryCsv(const std::filesystem::path& path, const RunResult& resu
 void WriteMapJson(const std::filesystem::path& path, const RunResult& result,
                   const RunConfig& config) {
   ordered_json j;
-  j["estimator"] = config.estimator;
-  j["association"] = config.association;
+  j["estimator"] = Name(config.estimator);
+  j["association"] = Name(config.association);
   ordered_json features = ordered_json::array();
   for (const slam::MapFeature& f : result.map) {
     ordered_json o;

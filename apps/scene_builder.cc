@@ -14,8 +14,8 @@ render::Cov2 PositionCov(const Cov3& c) { return {c[0], c[1], c[3]}; }
 
 }  // namespace
 
-SceneBuilder::SceneBuilder(const worlds::World& world, std::string estimator, bool scenario)
-    : world_(world), estimator_(std::move(estimator)), scenario_(scenario) {
+SceneBuilder::SceneBuilder(const worlds::World& world, bool with_estimate, bool scenario)
+    : world_(world), with_estimate_(with_estimate), scenario_(scenario) {
   base_ = render::MakeWorldPreview(world);
   // A run frame shows the world as the robot meets it: no true-map overlay, no grid.
   base_.true_walls.clear();
@@ -123,7 +123,7 @@ void SceneBuilder::AddLatest(const StepRecord& last, bool with_estimate, render:
 
 render::Scene SceneBuilder::BuildFinal(const RunResult& result) const {
   render::Scene scene = base_;
-  const bool with_estimate = estimator_ != "none";
+  const bool with_estimate = with_estimate_;
   AddPaths(result.steps, with_estimate, &scene);
   if (!result.steps.empty()) {
     scene.robot = result.steps.back().truth;

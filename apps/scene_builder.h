@@ -12,9 +12,9 @@ namespace irslam::app {
 
 class SceneBuilder {
  public:
-  // `world` with its sensors filled in (as LoadWorld gives it); `estimator` "none" draws no
+  // `world` with its sensors filled in (as LoadWorld gives it); without `with_estimate` no
   // estimate; `scenario` shows the live hypothesis count. Computes the static part once.
-  SceneBuilder(const worlds::World& world, std::string estimator, bool scenario);
+  SceneBuilder(const worlds::World& world, bool with_estimate, bool scenario);
 
   // The scene after the latest step of `view`. `speedup` is shown when set (videos).
   render::Scene Build(const StepView& view, std::optional<double> speedup) const;
@@ -31,7 +31,7 @@ class SceneBuilder {
   static void AddLatest(const StepRecord& last, bool with_estimate, render::Scene* scene);
 
   worlds::World world_;
-  std::string estimator_;
+  bool with_estimate_{false};
   bool scenario_;
   render::Scene base_;
 };

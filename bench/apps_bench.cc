@@ -15,8 +15,8 @@ void BM_TenMinuteLoop(benchmark::State& state, std::string world_name, std::stri
       irslam::worlds::LoadWorld(std::string(IRSLAM_SOURCE_DIR) + "/worlds/" + world_name + ".json");
   irslam::app::RunConfig config;
   config.duration_s = 600.0;
-  config.estimator = estimator;
-  config.association = association;
+  config.estimator = irslam::app::ParseEstimatorKind(estimator);
+  config.association = irslam::app::ParseAssociationKind(association);
   double simulated_s = 0.0;
   for (auto _ : state) {
     const irslam::app::RunResult result = irslam::app::Run(world, config);

@@ -17,8 +17,8 @@ double RunWallTime_s(const worlds::World& world, const std::string& association)
   RunConfig config;
   config.seed = 1;
   config.duration_s = 600.0;
-  config.estimator = "fej";
-  config.association = association;
+  config.estimator = EstimatorKind::kFej;
+  config.association = ParseAssociationKind(association);
   return Run(world, config).wall_time_s;
 }
 

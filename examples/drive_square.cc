@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   std::printf("drove %.1f m; dead reckoning ends %.3f m from the true position\n", result.distance_m,
               Distance(last.truth.translation(), last.dead_reckoning.translation()));
   render::Renderer renderer;
-  render::WritePng(renderer.Render(app::SceneBuilder(world, "none", false).BuildFinal(result)), out);
+  render::WritePng(renderer.Render(app::SceneBuilder(world, /*with_estimate=*/false, /*scenario=*/false).BuildFinal(result)), out);
   std::printf("wrote %s\n", out.c_str());
   return 0;
 }

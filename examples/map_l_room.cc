@@ -21,8 +21,8 @@ int main(int argc, char** argv) {
   const worlds::World world = worlds::LoadWorld(std::string(IRSLAM_SOURCE_DIR) + "/worlds/l_room.json");
   app::RunConfig config;
   config.duration_s = 300.0;
-  config.estimator = "fej";
-  config.association = "scenario";
+  config.estimator = app::EstimatorKind::kFej;
+  config.association = app::AssociationKind::kScenario;
 
   // Loop: physics, sensing and estimation (app::Run), then scoring against the true map.
   const app::RunResult result = app::Run(world, config);
@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
               m.slam->ate_rmse_m, m.odometry.ate_rmse_m, m.map.walls_found, m.map.walls_seen,
               m.map.corners_found, m.map.corners_type_correct);
   render::Renderer renderer;
-  render::WritePng(renderer.Render(app::SceneBuilder(world, config.estimator, true).BuildFinal(result)), out);
+  render::WritePng(renderer.Render(app::SceneBuilder(world, /*with_estimate=*/true, /*scenario=*/true).BuildFinal(result)), out);
   std::printf("wrote %s\n", out.c_str());
   return 0;
 }

@@ -2,7 +2,6 @@
 
 #include <utility>
 
-#include "slam/estimator.h"
 #include "slam/motion_model.h"
 
 namespace irslam::slam {

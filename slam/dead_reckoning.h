@@ -2,9 +2,13 @@
 // covariance P' = F_x P F_xᵀ + F_u Q F_uᵀ (SPEC §5.1); the baseline SLAM is compared with.
 #pragma once
 
+#include <memory>
+
 #include <Eigen/Core>
 
 #include "core/pose2.h"
+#include "slam/estimator.h"
+#include "slam/estimator_def.h"
 #include "slam/robot_model.h"
 
 namespace irslam::slam {
@@ -25,5 +29,9 @@ class DeadReckoning {
   Eigen::Vector3d pose_;
   Eigen::Matrix3d P_;
 };
+
+// Dead reckoning from the same ticks as an Estimator, with its propagated covariance
+// (name "none").
+std::unique_ptr<Estimator> MakeDeadReckoning(const EstimatorDef& def);
 
 }  // namespace irslam::slam

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "slam/feature_init.h"
+#include "slam/range_noise.h"
 #include "slam/range_prediction.h"
 
 namespace irslam::slam {
@@ -42,9 +43,9 @@ std::optional<WallCandidate> FitPendingWall(const EkfSlam& filter, const Pending
     const Eigen::Matrix2d J = fit.J_points.middleCols<2>(2 * j);
     c.G_x.middleCols<3>(offsets[j]) += J * hits[j].J_pose;
     const Eigen::Vector2d g = J * hits[j].J_range;
-    const double sigma =
-        filter.robot().sensors[pending.samples[j].sensor].noise_rel * pending.samples[j].range_m;
-    c.measurement_cov += g * g.transpose() * sigma * sigma;
+    c.measurement_cov += g * g.transpose() *
+                         RangeVariance(filter.robot().sensors[pending.samples[j].sensor],
+                                       pending.samples[j].range_m);
   }
   const Eigen::Matrix2d P_ff =
       c.G_x * filter.covariance() * c.G_x.transpose() + c.measurement_cov;

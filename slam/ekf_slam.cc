@@ -11,6 +11,7 @@
 
 #include "core/angle.h"
 #include "slam/motion_model.h"
+#include "slam/range_noise.h"
 #include "slam/wall_model.h"
 
 namespace irslam::slam {
@@ -168,8 +169,7 @@ BeamObservation EkfSlam::PredictBeam(int feature_id, CornerSegment segment, int 
   obs.range_m = range_m;
   obs.predicted_m = latest.range_m;
   obs.nu = range_m - latest.range_m;
-  const double sigma = model.noise_rel * std::max(latest.range_m, model.min_range_m);
-  obs.R = sigma * sigma;
+  obs.R = RangeVariance(model, latest.range_m);
   obs.valid = latest.valid;
   obs.along_m = latest.along_m;
   obs.feature_offset = block->offset;

@@ -66,7 +66,7 @@ struct BeamObservation {
   double range_m{0.0};      // z
   double predicted_m{0.0};  // h(x̂)
   double nu{0.0};           // z − h(x̂)
-  double R{0.0};            // (noise_rel · h(x̂))²
+  double R{0.0};            // σ(h(x̂))² (range_noise.h)
   bool valid{false};        // geometric validity at the latest estimate
   double along_m{0.0};      // hit position along the feature (RangePrediction::along_m)
   int feature_offset{0};

@@ -4,25 +4,15 @@
 #include <stdexcept>
 #include <string>
 
-#include "slam/feature_init.h"
+#include "slam/corner_init.h"
+#include "slam/map_conversion.h"
+#include "slam/map_lines.h"
 #include "slam/motion_model.h"
 
 namespace irslam::slam {
 
-namespace {
-
-EkfSlam MakeFilter(const EstimatorDef& def) {
-  if (def.robot.sensors.empty()) {
-    throw std::invalid_argument("estimator: robot has no IR sensors");
-  }
-  return EkfSlam(def.robot, def.odometry, ParseJacobianMode(def.jacobians), def.start,
-                 def.start_covariance, def.max_incidence_rad);
-}
-
-}  // namespace
-
 OracleEkf::OracleEkf(const EstimatorDef& def, OracleTopology topology)
-    : def_(def), topology_(std::move(topology)), filter_(MakeFilter(def)) {}
+    : def_(def), topology_(std::move(topology)), filter_(MakeFilter(def, def.max_incidence_rad)) {}
 
 std::string_view OracleEkf::name() const {
   return filter_.mode() == JacobianMode::kFej ? "fej" : "ekf";
@@ -146,41 +136,12 @@ bool OracleEkf::TryInitCorner(int true_wall, int sensor, double range_m) {
     if (known_it == associations_.end() || !known_it->second.is_wall) continue;
 
     const CornerType type = corner.concave ? CornerType::kConcave : CornerType::kConvex;
-    // Concave: incoming wall = B, outgoing = A; convex: incoming = A, outgoing = B.
-    const CornerSegment known_segment =
-        (known_is_incoming == corner.concave) ? CornerSegment::kB : CornerSegment::kA;
-    const CornerSegment new_segment =
-        known_segment == CornerSegment::kA ? CornerSegment::kB : CornerSegment::kA;
-
-    const int wall_id = known_it->second.feature_id;
-    const StateBlock wall_block = *filter_.Find(wall_id);
-    const Eigen::Vector2d wall = filter_.value(wall_id);
-    const Eigen::Vector3d pose = filter_.mean().head<3>();
-    const SensorModel& model = def_.robot.sensors[sensor];
-    const HitPoint hit = ComputeHitPoint(pose, model, range_m);
-    const CornerInit init = InitCornerFromWall(wall, hit.point, type, known_segment);
-
-    Eigen::MatrixXd G_x = Eigen::MatrixXd::Zero(3, filter_.state_size());
-    G_x.leftCols<3>() = init.J_point * hit.J_pose;
-    G_x.middleCols<2>(wall_block.offset) = init.J_wall;
-    const Eigen::Vector3d g_z = init.J_point * hit.J_range;
-    const double sigma = model.noise_rel * range_m;
-    const Eigen::Matrix3d measurement_cov = g_z * g_z.transpose() * sigma * sigma;
-    const StateKind kind =
-        corner.concave ? StateKind::kConcaveCorner : StateKind::kConvexCorner;
-    const int corner_id = filter_.AddFeature(kind, init.corner, G_x, measurement_cov);
-
-    // The wall's observed extent, measured from the corner point along the segment.
-    const double s_c = Dot(UnitVector(wall(1)), Vec2{init.corner(0), init.corner(1)});
-    const bool segment_runs_along_wall =
-        (type == CornerType::kConcave) == (known_segment == CornerSegment::kA);
-    const double known_extent = segment_runs_along_wall ? wall_block.extent_max_m - s_c
-                                                        : s_c - wall_block.extent_min_m;
-    filter_.ExtendExtent(corner_id, known_segment, known_extent);
-    const BeamObservation obs = filter_.PredictBeam(corner_id, new_segment, sensor, range_m);
-    filter_.ExtendExtent(corner_id, new_segment, obs.along_m);
-
-    filter_.RemoveState(wall_id);
+    const CornerSegment known_segment = KnownSegmentOf(type, known_is_incoming);
+    const CornerAugmentation added = AddCornerFromLine(
+        filter_, MapLineOf(filter_, *filter_.Find(known_it->second.feature_id), CornerSegment::kA),
+        type, known_segment, sensor, range_m);
+    const int corner_id = added.corner_id;
+    const CornerSegment new_segment = added.new_segment;
     associations_[known] = Association{corner_id, known_segment, false};
     associations_[true_wall] = Association{corner_id, new_segment, false};
     pending_.erase(true_wall);
@@ -190,24 +151,7 @@ bool OracleEkf::TryInitCorner(int true_wall, int sensor, double range_m) {
   return false;
 }
 
-std::vector<MapFeature> OracleEkf::map() const {
-  std::vector<MapFeature> out;
-  for (const StateBlock& b : filter_.blocks()) {
-    if (b.kind == StateKind::kPoseClone) continue;
-    MapFeature f;
-    f.id = b.id;
-    f.type = b.kind == StateKind::kWall            ? MapFeature::Type::kWall
-             : b.kind == StateKind::kConcaveCorner ? MapFeature::Type::kConcaveCorner
-                                                   : MapFeature::Type::kConvexCorner;
-    f.params.head(b.dim) = filter_.mean().segment(b.offset, b.dim);
-    f.covariance.topLeftCorner(b.dim, b.dim) =
-        filter_.covariance().block(b.offset, b.offset, b.dim, b.dim);
-    f.extent_min = b.extent_min_m;
-    f.extent_max = b.extent_max_m;
-    out.push_back(f);
-  }
-  return out;
-}
+std::vector<MapFeature> OracleEkf::map() const { return MapOfFilter(filter_); }
 
 std::unique_ptr<Estimator> MakeOracleEkf(const EstimatorDef& def, OracleTopology topology) {
   return std::make_unique<OracleEkf>(def, std::move(topology));

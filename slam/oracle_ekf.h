@@ -11,16 +11,28 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <vector>
 
 #include "slam/ekf_slam.h"
 #include "slam/estimator.h"
+#include "slam/estimator_def.h"
 
 namespace irslam::slam {
 
+// Adjacency of the true map, given ONLY to the oracle association (no geometry values):
+// corner k joins the edge `wall_in` to the edge `wall_out` (free space on the left).
+struct OracleTopology {
+  struct Corner {
+    int wall_in{-1}, wall_out{-1};
+    bool concave{false}, right_angle{false};
+  };
+  std::vector<Corner> corners;
+};
+
 class OracleEkf final : public Estimator {
  public:
-  // Throws std::invalid_argument for an unknown jacobians name or a robot without sensors.
+  // Throws std::invalid_argument for a robot without sensors.
   OracleEkf(const EstimatorDef& def, OracleTopology topology);
 
   std::string_view name() const override;
@@ -53,5 +65,9 @@ class OracleEkf final : public Estimator {
   double odometer_m_{0.0};
   EstimatorCounters counters_;
 };
+
+// EKF ("ekf", standard Jacobians) or FEJ-EKF ("fej") with ground-truth association.
+// Throws std::invalid_argument for a robot without sensors.
+std::unique_ptr<Estimator> MakeOracleEkf(const EstimatorDef& def, OracleTopology topology);
 
 }  // namespace irslam::slam

@@ -14,8 +14,8 @@ MonteCarloResult RunFifty(const std::string& estimator) {
   RunConfig config;
   config.seed = 1000;
   config.duration_s = 120.0;
-  config.estimator = estimator;
-  config.association = "oracle";
+  config.estimator = ParseEstimatorKind(estimator);
+  config.association = AssociationKind::kOracle;
   return RunMonteCarlo(world, worlds::ComputeTrueMap(world), config, 50, 0);
 }
 

@@ -26,8 +26,8 @@ ModeRun RunMode(const worlds::World& world, const std::string& association) {
   RunConfig config;
   config.seed = 1;
   config.duration_s = 600.0;
-  config.estimator = "fej";
-  config.association = association;
+  config.estimator = EstimatorKind::kFej;
+  config.association = ParseAssociationKind(association);
   ModeRun run;
   run.result = Run(world, config);
   run.metrics = ComputeMetrics(world, worlds::ComputeTrueMap(world), config, run.result);
@@ -65,7 +65,7 @@ TEST_P(ScenarioLoopTest, TenMinutesOfWallFollowingMapTheRoom) {
   EXPECT_LE(ate_m, 0.05);
   EXPECT_LE(ate_m, 2.0 * oracle_ate_m);
   EXPECT_GT(scenario.result.hypotheses_max, 1) << "no ambiguity was ever tested";
-  EXPECT_LE(scenario.result.hypotheses_max, slam::ScenarioOptions{}.max_branches);
+  EXPECT_LE(scenario.result.hypotheses_max, slam::scenario::ScenarioOptions{}.max_branches);
 }
 
 INSTANTIATE_TEST_SUITE_P(Rooms, ScenarioLoopTest,

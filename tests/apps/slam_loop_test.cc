@@ -27,8 +27,8 @@ TEST_P(FejOracleLoopTest, TenMinutesOfWallFollowingMapsEveryWallAndBeatsDeadReck
   RunConfig config;
   config.seed = GetParam().seed;
   config.duration_s = 600.0;
-  config.estimator = "fej";
-  config.association = "oracle";
+  config.estimator = EstimatorKind::kFej;
+  config.association = AssociationKind::kOracle;
   const RunResult result = app::Run(world, config);
   const RunMetrics m = ComputeMetrics(world, true_map, config, result);
   ASSERT_TRUE(m.slam.has_value());

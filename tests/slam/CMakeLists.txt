@@ -7,11 +7,15 @@ irslam_test(NAME slam_test
     chi_square_test.cc
     corner_model_test.cc
     ekf_slam_test.cc
-    evaluation_test.cc
     feature_init_test.cc
+    map_evaluation_test.cc
     motion_model_test.cc
     oracle_ekf_test.cc
+    trajectory_evaluation_test.cc
     wall_model_test.cc
   LIBS irslam_slam_synthetic)
 
-include(${CMAKE_CURRENT_SOURCE_DIR}/scenario.cmake OPTIONAL)
+# Scenario based data association on constructed scans (pure Eigen, no engine).
+irslam_test(NAME scenario_test
+  SOURCES scenario/scenario_estimator_test.cc
+  LIBS irslam::slam)

@@ -198,7 +198,7 @@ NullspaceResiduals MeasureNullspace(JacobianMode mode) {
   def.seed = 5;
   testing::SyntheticSim sim(testing::RectangleRoom(4.0, 3.0), def);
   EstimatorDef est;
-  est.jacobians = mode == JacobianMode::kFej ? "fej" : "standard";
+  est.jacobians = mode;
   est.robot = sim.robot();
   est.start = sim.start();
   OracleEkf oracle(est, testing::TopologyOf(testing::RectangleRoom(4.0, 3.0)));

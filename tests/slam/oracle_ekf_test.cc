@@ -9,7 +9,8 @@
 
 #include "core/angle.h"
 #include "slam/chi_square.h"
-#include "slam/evaluation.h"
+#include "slam/map_evaluation.h"
+#include "slam/trajectory_evaluation.h"
 #include "tests/slam/synthetic_sim.h"
 
 namespace irslam::slam {
@@ -26,9 +27,6 @@ TEST(OracleEkfTest, RejectsScansWithoutLabelsOrWithTheWrongSize) {
   std::vector<OracleLabel> labels(1);
   EXPECT_THROW(ekf.Update(scan, nullptr), std::invalid_argument);
   EXPECT_THROW(ekf.Update(scan, &labels), std::invalid_argument);
-  def.jacobians = "fejj";
-  EXPECT_THROW(OracleEkf(def, {}), std::invalid_argument);
-  def.jacobians = "fej";
   def.robot.sensors.clear();
   EXPECT_THROW(OracleEkf(def, {}), std::invalid_argument);
 }

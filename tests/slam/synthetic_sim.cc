@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/angle.h"
+#include "slam/dead_reckoning.h"
 #include "slam/motion_model.h"
 #include "slam/oracle_ekf.h"
 
@@ -186,7 +187,7 @@ SyntheticRun RunOracle(const SyntheticRoom& room, const SyntheticDef& sim_def,
                        double duration_s, bool corners) {
   SyntheticSim sim(room, sim_def);
   EstimatorDef def;
-  def.jacobians = jacobians;
+  def.jacobians = ParseJacobianMode(jacobians);
   def.robot = sim.robot();
   def.odometry = model_odometry;
   def.start = sim.start();

@@ -13,7 +13,9 @@
 #include "core/random.h"
 #include "core/sensor_frame.h"
 #include "slam/estimator.h"
-#include "slam/evaluation.h"
+#include "slam/map_evaluation.h"
+#include "slam/oracle_ekf.h"
+#include "slam/trajectory_evaluation.h"
 #include "slam/robot_model.h"
 
 namespace irslam::slam::testing {

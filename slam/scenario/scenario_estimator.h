@@ -2,17 +2,14 @@
 // only encoder ticks and ranges, keeps several hypotheses of what the beams hit, and lets the
 // measurements decide.
 //
-// Per scan, for every live branch: the candidates of each beam (scenario_hypothesis.h); every
-// combination (one candidate per beam) is a child scored by
-//   Δℓ = ln N(ν_K; 0, S_K) + |K| ln P_D + Σ_new ln(p_new_corner/z_span)
-//        + Σ_unexplained ln(p_unexplained/z_span) + Σ_missed ln(1 − P_D)
-// (K: the beams on mapped features, gated jointly at χ²_|K|(0.99): 9.21 for two). Children
-// failing branch health (Σ NIS of the last 10 beams > 23.2) die; the rest are ranked, those
-// 6.9 below the best die, at most 8 live; children whose maps agree merge (the better stays).
-// Commit (SPRT): a leader 6.9 ahead of the runner-up takes the map; the decisions of its
-// lineage become final. While several branches live, the beams are undecided; when they stay
-// so for 30 beams or 0.5 m of travel the first beam the branches disagree on is dropped: the
-// filter is replayed from the last committed state without it.
+// Per scan, for every live branch, the candidates of each beam (candidates.h); every
+// combination (one candidate per beam) is a child, scored, gated, health-checked, ranked,
+// pruned and capped (children.h); the survivors are made into branches, merging those whose
+// maps agree (branch_merge.h). Commit (SPRT): a leader 6.9 ahead of the runner-up takes the
+// map; the decisions of its lineage become final. While several branches live, the beams
+// are undecided; when they stay so for 30 beams or 0.5 m of travel the first beam the
+// branches disagree on is dropped: the filter is replayed from the last committed state
+// without it.
 #pragma once
 
 #include <cstdint>
@@ -24,29 +21,17 @@
 #include <vector>
 
 #include "slam/estimator.h"
-#include "slam/scenario_hypothesis.h"
-#include "slam/scenario_options.h"
+#include "slam/estimator_def.h"
+#include "slam/scenario/branch.h"
+#include "slam/scenario/children.h"
+#include "slam/scenario/scenario_counters.h"
+#include "slam/scenario/scenario_options.h"
 
-namespace irslam::slam {
-
-// What scenario association did since the start (for reports and tests).
-struct ScenarioCounters {
-  std::int64_t scans{0};
-  std::int64_t children_scored{0};
-  std::int64_t branches_materialised{0};
-  std::int64_t died_health{0};    // children failing the health window
-  std::int64_t died_pruned{0};    // ratio pruning and the N-best cap
-  std::int64_t merged{0};         // children merged into a better one with an agreeing map
-  std::int64_t commits{0};        // the branch set collapsed to one
-  std::int64_t beams_dropped{0};  // ambiguous too long
-  std::int64_t replays{0};
-  int max_branches{1};
-};
+namespace irslam::slam::scenario {
 
 class ScenarioEstimator final : public Estimator {
  public:
-  // Throws std::invalid_argument for an unknown jacobians name, a robot without sensors or
-  // options out of range.
+  // Throws std::invalid_argument for a robot without sensors or options out of range.
   explicit ScenarioEstimator(const EstimatorDef& def);
 
   std::string_view name() const override;
@@ -65,7 +50,7 @@ class ScenarioEstimator final : public Estimator {
   // id once it was initialised (−1 while pending); a track that never became a wall is
   // reported as clutter; beams on a wall that later became a corner's segment are reported
   // on that segment.
-  std::vector<BeamDecision> decisions() const;
+  std::vector<BeamDecision> decisions() const override;
   const ScenarioCounters& scenario_counters() const { return scenario_counters_; }
   const std::vector<ScenarioBranch>& branches() const { return branches_; }
   const ScenarioBranch& best() const { return branches_.front(); }  // sorted, best first
@@ -83,9 +68,14 @@ class ScenarioEstimator final : public Estimator {
 
   void PredictBranches(std::int32_t ticks_left, std::int32_t ticks_right);
   void ProcessScan(const std::vector<RangeReading>& scan, std::int64_t scan_index);
-  void HandleUnexplained(ScenarioBranch& branch, int sensor, double range_m,
-                         std::int64_t scan_index, int& scan_clone_id);
-  void MaintainTracks(ScenarioBranch& branch);
+  // The committed branch becomes the root that replays start from (moved, not copied).
+  void StartFromRoot(std::int64_t scan_index);
+  ScanBeams SelectBeams(const std::vector<RangeReading>& scan, std::int64_t scan_index);
+  // The survivors of `scored` as branches, best first, merged where their maps agree.
+  std::vector<ScenarioBranch> MakeBranches(std::vector<ScenarioBranch>& parents, bool from_root,
+                                           const ScoredScan& scored,
+                                           const std::vector<RangeReading>& scan,
+                                           const ScanBeams& beams, std::int64_t scan_index);
   void Commit(ScenarioBranch& branch);
   void DropAmbiguousBeamAndReplay();
 
@@ -105,12 +95,17 @@ class ScenarioEstimator final : public Estimator {
   std::vector<BeamDecision> committed_;
   std::map<int, int> track_outcome_;  // committed lineage: track id → wall id (−1 dropped)
   std::map<int, ScenarioBranch::Absorbed> absorbed_;  // committed lineage: wall id → segment
+  double committed_nis_sum_{0.0};  // committed lineage: Σ ν²/S of the used beams
+  int committed_nis_beams_{0};
   ScenarioCounters scenario_counters_;
-  EstimatorCounters counters_;
 };
 
-// `--association scenario`: the EKF ("ekf") or FEJ-EKF ("fej") of def.jacobians with the
-// association of def.scenario.
+}  // namespace irslam::slam::scenario
+
+namespace irslam::slam {
+
+// `--association scenario`: the EKF or FEJ-EKF of def.jacobians with the association of
+// def.scenario.
 std::unique_ptr<Estimator> MakeScenarioEkf(const EstimatorDef& def);
 
 }  // namespace irslam::slam

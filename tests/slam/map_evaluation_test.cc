@@ -1,5 +1,5 @@
-// Specifies slam/evaluation.h: trajectory metrics, NEES and map matching (SPEC §6).
-#include "slam/evaluation.h"
+// Specifies slam/map_evaluation.h: the estimated map against the true map (SPEC §6).
+#include "slam/map_evaluation.h"
 
 #include <cmath>
 
@@ -11,43 +11,6 @@
 namespace irslam::slam {
 namespace {
 
-TEST(EvaluationTest, AteOfAConstantOffsetIsTheOffset) {
-  std::vector<TrajectorySample> samples;
-  for (int k = 0; k < 100; ++k) {
-    const Pose2 truth{0.01 * k, 0.0, 0.0};
-    samples.push_back({0.1 * k, truth, Pose2{truth.x + 0.03, truth.y - 0.04, 0.0},
-                       Eigen::Matrix3d::Identity()});
-  }
-  const TrajectoryMetrics m = EvaluateTrajectory(samples);
-  EXPECT_NEAR(m.ate_rmse_m, 0.05, 1e-12);
-  EXPECT_NEAR(m.final_position_error_m, 0.05, 1e-12);
-  EXPECT_NEAR(m.distance_m, 0.99, 1e-12);
-  EXPECT_NEAR(m.rpe_translation_per_m, 0.0, 1e-12);  // shifted but not deformed: no relative error
-}
-
-TEST(EvaluationTest, RpeMeasuresScaleError) {
-  std::vector<TrajectorySample> samples;
-  for (int k = 0; k <= 300; ++k) {
-    const double x = 0.01 * k;
-    samples.push_back({0.1 * k, Pose2{x, 0.0, 0.0}, Pose2{1.02 * x, 0.0, 0.0},
-                       Eigen::Matrix3d::Identity()});
-  }
-  EXPECT_NEAR(EvaluateTrajectory(samples).rpe_translation_per_m, 0.02, 1e-9);
-}
-
-TEST(EvaluationTest, NeesIsTheMahalanobisDistanceWithWrappedHeading) {
-  Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
-  P.diagonal() << 0.01, 0.04, 0.0025;
-  const Pose2 truth{1.0, 2.0, kPi - 0.02};
-  const Pose2 estimate{1.1, 1.8, -kPi + 0.03};  // heading error −0.05 across the ±π seam
-  const PoseNees nees = ComputePoseNees(truth, estimate, P);
-  ASSERT_TRUE(nees.valid);
-  EXPECT_NEAR(nees.pose, 1.0 + 1.0 + 1.0, 1e-9);
-  EXPECT_NEAR(nees.position, 2.0, 1e-9);
-  EXPECT_NEAR(nees.heading, 1.0, 1e-9);
-  EXPECT_FALSE(ComputePoseNees(truth, estimate, Eigen::Matrix3d::Zero()).valid);
-}
-
 MapFeature Wall(double r, double phi, double s0, double s1) {
   MapFeature f;
   f.type = MapFeature::Type::kWall;
@@ -57,7 +20,7 @@ MapFeature Wall(double r, double phi, double s0, double s1) {
   return f;
 }
 
-TEST(EvaluationTest, PerfectRectangleMapIsFullyFound) {
+TEST(MapEvaluationTest, PerfectRectangleMapIsFullyFound) {
   const TrueMapRef truth = testing::TrueMapOf(testing::RectangleRoom(4.0, 3.0));
   std::vector<MapFeature> map;
   for (const TrueMapRef::Wall& w : truth.walls) {
@@ -72,7 +35,7 @@ TEST(EvaluationTest, PerfectRectangleMapIsFullyFound) {
   EXPECT_NEAR(m.wall_angle_rmse_rad, 0.0, 1e-12);
 }
 
-TEST(EvaluationTest, WallErrorsAreMeasuredAtTheTrueMidpoint) {
+TEST(MapEvaluationTest, WallErrorsAreMeasuredAtTheTrueMidpoint) {
   const TrueMapRef truth = testing::TrueMapOf(testing::RectangleRoom(4.0, 3.0));
   // The floor wall y = 0, x ∈ [0, 4], estimated rotated by 1° about (0, 0.01).
   const double phi = DegToRad(1.0);
@@ -86,7 +49,7 @@ TEST(EvaluationTest, WallErrorsAreMeasuredAtTheTrueMidpoint) {
   EXPECT_NEAR(m.wall_offset_error_m[0], std::abs(-std::sin(phi) * 2.0 - r), 1e-12);
 }
 
-TEST(EvaluationTest, CornerSegmentsCountAsWallsAndCornerTypeIsChecked) {
+TEST(MapEvaluationTest, CornerSegmentsCountAsWallsAndCornerTypeIsChecked) {
   const TrueMapRef truth = testing::TrueMapOf(testing::RectangleRoom(4.0, 3.0));
   MapFeature corner;
   corner.type = MapFeature::Type::kConcaveCorner;

@@ -1,4 +1,4 @@
-// Specifies scenario based data association (slam/scenario_estimator.h) on constructed scans:
+// Specifies scenario based data association (slam/scenario/scenario_estimator.h) on constructed scans:
 // pure-Eigen geometry (line segments, one exact ray per beam, seeded Gaussian range noise),
 // exact odometry, no engine. A straight wall, a concave and a convex corner approached along
 // a wall must each end in the right committed scenario; wrong branches die within a bounded
@@ -15,9 +15,11 @@
 #include "core/random.h"
 #include "slam/motion_model.h"
 #include "slam/range_prediction.h"
-#include "slam/scenario_estimator.h"
+#include "slam/scenario/branch_merge.h"
+#include "slam/scenario/line_fusion.h"
+#include "slam/scenario/scenario_estimator.h"
 
-namespace irslam::slam {
+namespace irslam::slam::scenario {
 namespace {
 
 struct Segment {
@@ -63,7 +65,7 @@ constexpr int kStepsPerScan = 5;  // 100 Hz encoders, 20 Hz scans
 
 EstimatorDef MakeDef(Pose2 start) {
   EstimatorDef def;
-  def.jacobians = "fej";
+  def.jacobians = JacobianMode::kFej;
   def.robot.sensors = DefaultIrSensors();
   def.start = start;
   return def;
@@ -414,4 +416,4 @@ TEST(ScenarioEstimatorTest, SameInputsGiveIdenticalOutputs) {
 }
 
 }  // namespace
-}  // namespace irslam::slam
+}  // namespace irslam::slam::scenario

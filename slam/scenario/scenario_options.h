@@ -12,7 +12,7 @@
 
 #include "core/angle.h"
 
-namespace irslam::slam {
+namespace irslam::slam::scenario {
 
 struct ScenarioOptions {
   // Gates (SPEC §5.5).
@@ -90,4 +90,4 @@ struct ScenarioOptions {
   double duplicate_offset_m{0.08};             // this closely is not a new wall
 };
 
-}  // namespace irslam::slam
+}  // namespace irslam::slam::scenario

@@ -1,0 +1,53 @@
+// Scores an estimated trajectory against ground truth (SPEC §6): position errors, relative
+// pose error per metre, and pose NEES. Plain data in, plain numbers out.
+//
+//   ATE (unaligned) = √(mean_k |p̂_k − p_k|²)
+//   NEES ε_k = e_kᵀ P_k⁻¹ e_k,  e = (x − x̂, y − ŷ, wrap(θ − θ̂))   (3 DOF; 2 DOF position; 1 DOF heading)
+//   RPE per metre: for each start k, the first j with true travel ≥ 1 m; the relative motion
+//   (T_k⁻¹ T_j) of truth and estimate compared, translation error / travel and heading error
+//   / travel, RMS over all starts.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/pose2.h"
+
+namespace irslam::slam {
+
+struct TrajectorySample {
+  double time_s{0.0};
+  Pose2 truth;
+  Pose2 estimate;
+  Eigen::Matrix3d covariance{Eigen::Matrix3d::Zero()};
+};
+
+struct PoseNees {
+  double pose{0.0};      // 3 DOF
+  double position{0.0};  // 2 DOF
+  double heading{0.0};   // 1 DOF
+  bool valid{false};     // false when the covariance is not positive definite
+};
+
+PoseNees ComputePoseNees(const Pose2& truth, const Pose2& estimate, const Eigen::Matrix3d& P);
+
+struct TrajectoryMetrics {
+  double ate_rmse_m{0.0};
+  double final_position_error_m{0.0};
+  double final_heading_error_rad{0.0};
+  double rpe_translation_per_m{0.0};  // m of error per m travelled (RMS)
+  double rpe_heading_rad_per_m{0.0};  // rad of error per m travelled (RMS)
+  double distance_m{0.0};             // true travel
+  // Time averages of ε(k) over steps with time ≥ nees_start_time_s and a valid covariance.
+  double mean_nees_pose{0.0};
+  double mean_nees_position{0.0};
+  double mean_nees_heading{0.0};
+  int nees_steps{0};
+};
+
+TrajectoryMetrics EvaluateTrajectory(std::span<const TrajectorySample> samples,
+                                     double nees_start_time_s = 0.0);
+
+}  // namespace irslam::slam
