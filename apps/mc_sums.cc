@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "core/angle.h"
-#include "slam/evaluation.h"
+#include "slam/trajectory_evaluation.h"
 
 namespace irslam::app {
 namespace {
