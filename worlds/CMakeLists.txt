@@ -4,7 +4,10 @@ add_library(irslam_worlds
   polygon.cc
   true_map.cc
   world.cc
+  json_source.cc
+  world_schema.cc
   world_loader.cc
+  world_writer.cc
   authoring/r2v_import.cc
   authoring/world_generator.cc
   authoring/world_lint.cc

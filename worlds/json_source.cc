@@ -282,7 +282,7 @@ void AppendShort(const Json& v, std::string& out, std::size_t budget) {
     bool first = true;
     for (const Json& e : v) {
       if (out.size() > budget) break;
-      if (!first) out += ", ";
+      if (!first) out += ",";
       first = false;
       AppendShort(e, out, budget);
     }
@@ -292,10 +292,10 @@ void AppendShort(const Json& v, std::string& out, std::size_t budget) {
     bool first = true;
     for (const auto& [key, value] : v.items()) {
       if (out.size() > budget) break;
-      if (!first) out += ", ";
+      if (!first) out += ",";
       first = false;
       out += Json(key.size() > 40 ? key.substr(0, 40) : key).dump();
-      out += ": ";
+      out += ":";
       AppendShort(value, out, budget);
     }
     out += '}';

@@ -109,9 +109,10 @@ BMulti Union(const std::vector<BPolygon>& pieces, const std::string& file) {
       level = std::move(next);
     }
   } catch (const bg::exception& e) {
-    throw WorldError(
-        file + ": /walls: expected wall and obstacle geometry Boost.Geometry can unite, got " +
-        "a degenerate configuration (" + e.what() + ")");
+    throw WorldError(file, "/walls",
+                     std::string("expected wall and obstacle geometry Boost.Geometry can unite, "
+                                 "got a degenerate configuration (") +
+                         e.what() + ")");
   }
   return level.empty() ? BMulti{} : level.front();
 }
@@ -197,9 +198,10 @@ std::vector<std::vector<Vec2>> FreeFaceLoops(const World& world, const BMulti& s
   const BPoint start = ToB(world.start.translation());
   const std::string file = FileOf(world);
   if (bg::covered_by(start, solid)) {
-    throw WorldError(file + ": /start: expected a start pose in free space, got " +
-                     FormatPoint(world.start.translation()) +
-                     " inside solid geometry (a wall or obstacle)");
+    throw WorldError(file, "/start",
+                     "expected a start pose in free space, got " +
+                         FormatPoint(world.start.translation()) +
+                         " inside solid geometry (a wall or obstacle)");
   }
   // The innermost hole of the solid that holds the start bounds its face.
   int owner = -1, hole_index = -1;
@@ -217,9 +219,10 @@ std::vector<std::vector<Vec2>> FreeFaceLoops(const World& world, const BMulti& s
     }
   }
   if (owner < 0) {
-    throw WorldError(file + ": /walls: expected walls enclosing the free space around the start " +
-                     FormatPoint(world.start.translation()) +
-                     ", got an open free space (the robot could leave the world)");
+    throw WorldError(file, "/walls",
+                     "expected walls enclosing the free space around the start " +
+                         FormatPoint(world.start.translation()) +
+                         ", got an open free space (the robot could leave the world)");
   }
   const BRing& face_outer = solid[owner].inners()[hole_index];
 
@@ -337,17 +340,18 @@ void ValidateWorldGeometry(const World& world) {
     if (!obstacle.is_circle()) continue;
     const double d = Distance(start, *obstacle.circle_center) - obstacle.circle_radius_m;
     if (d <= 0.0) {
-      throw WorldError(file + ": /start: expected a start pose in free space, got " +
-                       FormatPoint(start) + " inside a circle obstacle");
+      throw WorldError(file, "/start",
+                       "expected a start pose in free space, got " + FormatPoint(start) +
+                           " inside a circle obstacle");
     }
     clearance_m = std::min(clearance_m, d);
   }
   if (clearance_m < world.robot.radius_m) {
     std::ostringstream out;
-    out << file << ": /start: expected the robot body (radius " << world.robot.radius_m
+    out << "expected the robot body (radius " << world.robot.radius_m
         << " m) clear of solid geometry, got a clearance of " << clearance_m << " m at "
         << FormatPoint(start) << " (the body overlaps a wall or obstacle)";
-    throw WorldError(out.str());
+    throw WorldError(file, "/start", out.str());
   }
 }
 

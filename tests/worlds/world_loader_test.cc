@@ -214,7 +214,7 @@ TEST(WorldLoaderTest, AppendsLineAndColumnOfTheOffendingValue) {
       "}\n");
   // "-1" starts at column 18 of line 5.
   EXPECT_EQ(message,
-            "inline.json: /walls/0/thickness: expected thickness in metres > 0, got -1 "
+            "inline.json: /walls/0/thickness: expected thickness in metres in [0.01, 2], got -1 "
             "(line 5, column 18)");
 }
 
@@ -223,6 +223,82 @@ TEST(WorldLoaderTest, ReportsAMissingFileAndADirectory) {
   EXPECT_NE(message.find("/nonexistent/world.json: cannot open"), std::string::npos) << message;
   const std::string dir = (kSourceDir / "worlds").string();
   EXPECT_EQ(ErrorOf(dir), dir + ": expected a world file, got a directory");
+}
+
+// A world text with `walls` (JSON) in the 4 × 3 m fixture room.
+std::string RoomWith(const std::string& extra_walls) {
+  return R"({"name": "x", "walls": [ { "points": [[-0.05, -0.05], [4.05, -0.05], [4.05, 3.05],
+          [-0.05, 3.05]], "closed": true })" + extra_walls + R"(], "start": {"x": 1, "y": 1}})";
+}
+
+// A zig-zag polyline of n points from (0.5, 2) rightwards, 2 mm apart in x and 1 cm in y.
+std::string ZigZag(int n) {
+  std::string points;
+  for (int i = 0; i < n; ++i) {
+    points += (i ? ", [" : "[") + std::to_string(0.5 + 0.0002 * i) + ", " +
+              std::to_string(2.0 + 0.01 * (i % 2)) + "]";
+  }
+  return R"(, { "points": [)" + points + "] }";
+}
+
+TEST(WorldLoaderTest, RefusesAWallOfTwentyThousandPointsAtOnce) {
+  const std::string message = ParseErrorOf(RoomWith(ZigZag(20000)));
+  EXPECT_NE(message.find("/walls/1/points: expected a polyline [[x, y], ...] with at most 1000 "
+                         "points, got 20000"),
+            std::string::npos)
+      << message;
+}
+
+TEST(WorldLoaderTest, RefusesMoreThanTenThousandPointsInAll) {
+  std::string walls;
+  for (int k = 0; k < 11; ++k) walls += ZigZag(1000);
+  const std::string message = ParseErrorOf(RoomWith(walls));
+  // The room's 4 points and 9 zig-zags fit; the 10th (wall 10) makes 10 004.
+  EXPECT_NE(message.find("/walls/10/points: expected at most 10000 points in all walls, "
+                         "obstacles and patches together"),
+            std::string::npos)
+      << message;
+}
+
+TEST(WorldLoaderTest, AcceptsAUtf8ByteOrderMark) {
+  const World world = ParseWorld("\xEF\xBB\xBF" + RoomWith(""), "bom.json");
+  EXPECT_EQ(world.name, "x");
+  // Messages still find their value after the mark.
+  const std::string message = ParseErrorOf("\xEF\xBB\xBF{\"name\": 5}");
+  EXPECT_NE(message.find("/name: expected a name string, got 5 (line 1, column"), std::string::npos)
+      << message;
+}
+
+TEST(WorldLoaderTest, RefusesDeepNestingWithoutRecursingIntoIt) {
+  // A few hundred KB of nested arrays once crashed `validate` (unbounded recursion).
+  const std::string deep = std::string(200000, '[') + std::string(200000, ']');
+  const std::string message = ParseErrorOf("{\"name\": \"x\", \"walls\": " + deep + "}");
+  // The root object is level 1: the 32nd '[' (byte 54, column 55) opens level 33.
+  EXPECT_EQ(message, "inline.json:1:55: expected at most 32 levels of nested arrays and objects, "
+                     "got deeper nesting");
+}
+
+TEST(WorldLoaderTest, RefusesTextBeyondSixteenMebibytes) {
+  const std::string text = "{\"name\": \"" + std::string(17u << 20, 'a') + "\"}";
+  const std::string message = ParseErrorOf(text);
+  EXPECT_EQ(message.rfind("inline.json: expected a JSON file of at most 16 MiB, got ", 0), 0u)
+      << message.substr(0, 200);
+}
+
+TEST(WorldLoaderTest, ReadsNoMoreThanTheLimitFromAnEndlessFile) {
+  // /dev/zero never ends: the loader stops after 16 MiB instead of filling the memory.
+  const std::string message = ErrorOf("/dev/zero");
+  EXPECT_EQ(message.rfind("/dev/zero: expected a JSON file of at most 16 MiB", 0), 0u) << message;
+}
+
+TEST(WorldLoaderTest, DescribesALargeValueInAFewCharacters) {
+  std::string big = "[";
+  for (int i = 0; i < 100000; ++i) big += (i ? ",[" : "[") + std::to_string(i) + "]";
+  big += "]";
+  const std::string message = ParseErrorOf("{\"name\": " + big + "}");
+  EXPECT_NE(message.find("/name: expected a name string, got [[0],[1],[2],"), std::string::npos)
+      << message.substr(0, 200);
+  EXPECT_LT(message.size(), 120u);
 }
 
 void ExpectSameWorld(const World& a, const World& b) {
