@@ -2,6 +2,7 @@
 # so the loop tests (tests/apps) drive exactly what the program runs.
 add_library(irslam_app
   commands.cc
+  value_checks.cc
   output_guard.cc
   progress_bar.cc
   run_loop.cc

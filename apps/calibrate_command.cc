@@ -19,6 +19,7 @@ int CalibrateOdometryCommand(const CalibrateOptions& o) {
         config.duration_s = o.duration_s;
         config.controller.speed_m_s = speed;
         config.wheel_radius_tolerance_rel = o.wheel_tolerance;
+        CheckRunnable(world, config);
         const RunResult run = Run(world, config);
         const auto w = OdometryWindowErrors(world.robot, run, o.window_s, o.remove_wheel_bias);
         windows.insert(windows.end(), w.begin(), w.end());

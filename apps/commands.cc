@@ -1,38 +1,42 @@
 #include "apps/commands.h"
 
+#include "apps/value_checks.h"
+
 namespace irslam::app {
 namespace {
 
 void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
   sub->add_option("WORLD", o.world_path, "World file (worlds/*.json)")->required();
   sub->add_option("--seed", o.seed, "Run seed: every random stream derives from it")
-      ->capture_default_str();
+      ->transform(SeedNumber())->capture_default_str();
   sub->add_option("--duration", o.duration_s, "Simulated seconds")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(NumberIn(kDurationBounds))->capture_default_str();
   sub->add_option("--physics-rate", o.physics_rate_hz, "Physics steps per second")
-      ->check(CLI::Range(50.0, 2000.0))->capture_default_str();
+      ->check(NumberIn(kPhysicsRateBounds))->capture_default_str();
   sub->add_option("--controller", o.controller, "wall-follow | bounce | script")
       ->check(CLI::IsMember({"wall-follow", "bounce", "script"}))->capture_default_str();
   sub->add_option("--script", o.script_path,
                   "Script for --controller script: JSON list of {\"drive_m\"|\"turn_deg\"|\"wait_s\": value}");
   sub->add_option("--follow-distance", o.follow_distance_m, "Wall-following distance (m)")
-      ->check(CLI::Range(0.12, 0.6))->capture_default_str();
+      ->check(NumberIn(kFollowDistanceBounds))->capture_default_str();
   sub->add_option("--speed", o.speed_m_s, "Cruise speed (m/s)")
-      ->check(CLI::Range(0.02, 0.3))->capture_default_str();
+      ->check(NumberIn(kSpeedBounds))->capture_default_str();
   sub->add_option("--estimator", o.estimator, "none | ekf | fej")
       ->check(CLI::IsMember({"none", "ekf", "fej"}))->capture_default_str();
   sub->add_option("--association", o.association, "oracle | scenario")
       ->check(CLI::IsMember({"oracle", "scenario"}))->capture_default_str();
   sub->add_option("--wheel-tolerance", o.wheel_tolerance,
                   "Relative sigma of each wheel's true radius, drawn per run (unknown to the estimator)")
-      ->check(CLI::Range(0.0, 0.05))->capture_default_str();
+      ->check(NumberIn(kWheelToleranceBounds))->capture_default_str();
   sub->add_flag("--estimate-wheels", o.estimate_wheels,
                 "The estimator estimates each wheel's radius error (prior sigma: --wheel-tolerance)");
   sub->add_flag("--model-spot", o.model_spot,
                 "The estimator models the IR spot (nearest of its fan of rays) instead of one ray");
   sub->add_option("--odometry-noise", o.odometry_noise,
                   "Estimator odometry noise a_u,b_u (sigma_u = a_u*|u| + b_u counts); default: calibrated")
-      ->expected(2)->delimiter(',')->check(CLI::NonNegativeNumber);
+      ->expected(2)->delimiter(',')
+      ->check(NumberIn(kOdometryNoiseABounds).application_index(0))
+      ->check(NumberIn(kOdometryNoiseBBounds).application_index(1));
   sub->add_option("--out", o.out_dir, "Output directory")->capture_default_str();
   sub->add_flag("--overwrite", o.overwrite, "Replace outputs that already exist");
   sub->add_flag("-q,--quiet", o.quiet, "No progress bar and no summary line");
@@ -41,11 +45,13 @@ void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
   sub->add_option("--frames", o.frames_dir, "Write numbered PNG frames into this directory");
   sub->add_option("--video", o.video_path, "Write a video (.mp4 H.264 or .gif) with ffmpeg");
   sub->add_option("--fps", o.fps, "Video frames per second")
-      ->check(CLI::Range(1.0, 120.0))->capture_default_str();
+      ->check(NumberIn(kFpsBounds))->capture_default_str();
   sub->add_option("--speedup", o.speedup, "Simulated seconds per video second")
-      ->check(CLI::Range(0.1, 1000.0))->capture_default_str();
-  sub->add_option("--width", o.width, "Frame width (px)")->check(CLI::Range(64, 7680))->capture_default_str();
-  sub->add_option("--height", o.height, "Frame height (px)")->check(CLI::Range(64, 4320))->capture_default_str();
+      ->check(NumberIn(kSpeedupBounds))->capture_default_str();
+  sub->add_option("--width", o.width, "Frame width (px)")
+      ->transform(IntegerIn(kWidthBounds))->capture_default_str();
+  sub->add_option("--height", o.height, "Frame height (px)")
+      ->transform(IntegerIn(kHeightBounds))->capture_default_str();
 }
 
 }  // namespace
@@ -63,8 +69,10 @@ void RegisterCommands(CLI::App& cli, CommandSet& c) {
   CLI::App* render = cli.add_subcommand("render", "Preview a world as a PNG: true map, corner types, patches, start");
   render->add_option("WORLD", c.render.world_path, "World file")->required();
   render->add_option("-o,--output", c.render.out_path, "PNG file to write")->required();
-  render->add_option("--width", c.render.width, "Width (px)")->check(CLI::Range(64, 7680))->capture_default_str();
-  render->add_option("--height", c.render.height, "Height (px)")->check(CLI::Range(64, 4320))->capture_default_str();
+  render->add_option("--width", c.render.width, "Width (px)")
+      ->transform(IntegerIn(kWidthBounds))->capture_default_str();
+  render->add_option("--height", c.render.height, "Height (px)")
+      ->transform(IntegerIn(kHeightBounds))->capture_default_str();
   render->add_flag("--overwrite", c.render.overwrite, "Replace the PNG if it exists");
   render->callback([&c] { c.chosen = [&c] { return RenderCommand(c.render); }; });
 
@@ -73,12 +81,12 @@ void RegisterCommands(CLI::App& cli, CommandSet& c) {
   c.mc.run.out_dir = "out/mc";
   c.mc.run.duration_s = 120.0;
   mc->add_option("--runs", c.mc.runs, "Number of seeds (seed, seed+1, …)")
-      ->check(CLI::Range(1, 100000))->capture_default_str();
+      ->transform(IntegerIn(kRunsBounds))->capture_default_str();
   CLI::Option* estimators = mc->add_option("--estimators", c.mc.estimators,
                                             "Estimators to compare, each over the same seeds (none, ekf, fej)")
       ->check(CLI::IsMember({"ekf", "fej", "none"}))->delimiter(',')->capture_default_str();
   mc->add_option("--threads", c.mc.threads, "Worker threads (0 = all cores)")
-      ->check(CLI::Range(0, 256))->capture_default_str();
+      ->transform(IntegerIn(kThreadsBounds))->capture_default_str();
   mc->add_option("--shard", c.mc.shard,
                  "Run shard I of N (0 <= I < N) of the seeds; combine the shards with mc-merge");
   mc->add_flag("--keep-runs", c.mc.keep_runs,
@@ -104,12 +112,12 @@ void RegisterCommands(CLI::App& cli, CommandSet& c) {
   CLI::App* imp = cli.add_subcommand("import-r2v", "Import a Raster-to-Vector floor plan as a world file");
   imp->add_option("PLAN", c.import_r2v.plan_path, "R2V annotation (.txt)")->required();
   imp->add_option("--px-per-m", c.import_r2v.px_per_m, "Plan scale: pixels per metre")
-      ->required()->check(CLI::PositiveNumber);
+      ->required()->check(NumberIn({1.0, 10000.0, "plan scale in pixels per metre"}));
   imp->add_option("-o,--output", c.import_r2v.out_path, "World file to write (default: stdout)");
   imp->add_option("--snap-px", c.import_r2v.snap_px, "Endpoint snapping tolerance (px)")
-      ->check(CLI::Range(0.0, 20.0))->capture_default_str();
+      ->check(NumberIn({0.0, 20.0, "snapping tolerance in pixels"}))->capture_default_str();
   imp->add_option("--thickness", c.import_r2v.thickness_m, "Wall thickness (m)")
-      ->check(CLI::Range(0.02, 0.5))->capture_default_str();
+      ->check(NumberIn({0.02, 0.5, "wall thickness in metres"}))->capture_default_str();
   imp->add_flag("--keep-fixtures", c.import_r2v.keep_fixtures, "Keep fixture icons (bathtub, toilet, …) as obstacles");
   imp->add_flag("--overwrite", c.import_r2v.overwrite, "Replace the output if it exists");
   imp->callback([&c] { c.chosen = [&c] { return ImportR2vCommand(c.import_r2v); }; });
@@ -117,24 +125,27 @@ void RegisterCommands(CLI::App& cli, CommandSet& c) {
   CLI::App* cal = cli.add_subcommand("calibrate-odometry",
       "Fit the odometry noise sigma_u = a_u*|u| + b_u to the simulator's real encoder error");
   cal->add_option("WORLDS", c.calibrate.world_paths, "World files to drive in")->required();
-  cal->add_option("--runs", c.calibrate.runs, "Seeds per world")->check(CLI::Range(1, 1000))->capture_default_str();
+  cal->add_option("--runs", c.calibrate.runs, "Seeds per world")
+      ->transform(IntegerIn({1, 1000, "seeds per world"}))->capture_default_str();
   cal->add_option("--duration", c.calibrate.duration_s, "Simulated seconds per run")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(NumberIn(kDurationBounds))->capture_default_str();
   cal->add_option("--window", c.calibrate.window_s, "Error window (s)")
-      ->check(CLI::Range(0.01, 60.0))->capture_default_str();
-  cal->add_option("--seed", c.calibrate.seed, "First seed")->capture_default_str();
+      ->check(NumberIn({0.01, 60.0, "error window in seconds"}))->capture_default_str();
+  cal->add_option("--seed", c.calibrate.seed, "First seed")
+      ->transform(SeedNumber())->capture_default_str();
   cal->add_option("--speeds", c.calibrate.speeds, "Cruise speeds to drive at (m/s)")
-      ->delimiter(',')->check(CLI::Range(0.02, 0.3));
+      ->delimiter(',')->check(NumberIn(kSpeedBounds));
   cal->add_option("--wheel-tolerance", c.calibrate.wheel_tolerance,
                   "Relative sigma of each wheel's true radius, drawn per run")
-      ->check(CLI::Range(0.0, 0.05))->capture_default_str();
+      ->check(NumberIn(kWheelToleranceBounds))->capture_default_str();
   cal->add_flag("--remove-wheel-bias", c.calibrate.remove_wheel_bias,
                 "Take each run's wheel-radius error out first: the noise for --estimate-wheels");
   cal->callback([&c] { c.chosen = [&c] { return CalibrateOdometryCommand(c.calibrate); }; });
 
   CLI::App* gen = cli.add_subcommand("generate", "Generate a random rectilinear apartment (valid by construction)");
-  gen->add_option("--rooms", c.generate.rooms, "Number of rooms")->check(CLI::Range(1, 40))->capture_default_str();
-  gen->add_option("--seed", c.generate.seed, "Seed")->capture_default_str();
+  gen->add_option("--rooms", c.generate.rooms, "Number of rooms")
+      ->transform(IntegerIn({1, 40, "number of rooms"}))->capture_default_str();
+  gen->add_option("--seed", c.generate.seed, "Seed")->transform(SeedNumber())->capture_default_str();
   gen->add_option("-o,--output", c.generate.out_path, "World file to write")->required();
   gen->add_flag("--overwrite", c.generate.overwrite, "Replace the output if it exists");
   gen->callback([&c] { c.chosen = [&c] { return GenerateCommand(c.generate); }; });

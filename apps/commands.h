@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "worlds/world.h"
+
 namespace irslam::app {
 
 struct RunOptions {
@@ -103,6 +105,9 @@ int CalibrateOdometryCommand(const CalibrateOptions& options);
 // The run configuration a set of run options describes (reads --script).
 struct RunConfig;
 RunConfig MakeRunConfig(const RunOptions& options);
+// Throws UsageError naming the world file when its robot cannot run with `config`: the
+// encoder rate must divide the physics rate, and the wall follower needs two IR sensors.
+void CheckRunnable(const worlds::World& world, const RunConfig& config);
 int ValidateCommand(const ValidateOptions& options);
 int RenderCommand(const RenderOptions& options);
 int McCommand(const McOptions& options);

@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::cerr << "irslam: " << e.what() << "\n";
     return 2;
+  } catch (const OutputError& e) {  // a write the system refused: the data did not arrive
+    std::cerr << "irslam: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "irslam: internal error: " << e.what() << "\n";
     return 1;

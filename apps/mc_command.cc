@@ -137,6 +137,7 @@ int McCommand(const McOptions& o) {
     RunOptions run_options = o.run;
     run_options.estimator = estimator;
     const RunConfig config = MakeRunConfig(run_options);
+    CheckRunnable(world, config);
     McEstimatorPart& part = shard.parts[estimator];
     std::map<std::uint64_t, McRow> by_seed;
     std::mutex mutex;

@@ -1,5 +1,11 @@
 // `irslam run`: one headless run with metrics, trajectory, map and pictures.
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -12,6 +18,7 @@
 #include "apps/run_outputs.h"
 #include "apps/scene_builder.h"
 #include "apps/tum_trajectory.h"
+#include "apps/value_checks.h"
 #include "render/frame_clock.h"
 #include "render/png.h"
 #include "render/render_error.h"
@@ -24,21 +31,35 @@
 namespace irslam::app {
 namespace {
 
+// A script of at most this many segments and bytes (a hand-written script has tens).
+constexpr std::size_t kMaxScriptSegments = 100000;
+constexpr std::size_t kMaxScriptBytes = 4u << 20;
+
 // Reads a script: a JSON list of segments, each one of {"drive_m": d}, {"turn_deg": a},
-// {"wait_s": t}.
+// {"wait_s": t}, with |d| ≤ 1000 m, |a| ≤ 3600° (ten turns) and t in [0, 86400] s.
 std::vector<engine::ScriptSegment> LoadScript(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw UsageError(path + ": cannot open script file");
-  std::stringstream text;
-  text << in.rdbuf();
+  std::string text;
+  char chunk[1 << 16];
+  while (text.size() <= kMaxScriptBytes && in.read(chunk, sizeof chunk).gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  }
+  if (text.size() > kMaxScriptBytes) {
+    throw UsageError(path + ": expected a script of at most 4 MiB");
+  }
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(text.str());
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw UsageError(path + ": not valid JSON: " + e.what());
   }
   if (!j.is_array() || j.empty()) {
     throw UsageError(path + ": expected a non-empty list of segments like {\"drive_m\": 1.0}");
+  }
+  if (j.size() > kMaxScriptSegments) {
+    throw UsageError(path + ": expected at most " + std::to_string(kMaxScriptSegments) +
+                     " segments, got " + std::to_string(j.size()));
   }
   std::vector<engine::ScriptSegment> script;
   for (std::size_t i = 0; i < j.size(); ++i) {
@@ -47,28 +68,50 @@ std::vector<engine::ScriptSegment> LoadScript(const std::string& path) {
     if (!s.is_object() || s.size() != 1) {
       throw UsageError(where + ": expected one of {\"drive_m\": d}, {\"turn_deg\": a}, {\"wait_s\": t}");
     }
-    const auto& [key, value] = *s.items().begin();
-    if (!value.is_number() || !std::isfinite(value.get<double>())) {
-      throw UsageError(where + "/" + key + ": expected a finite number");
-    }
-    const double v = value.get<double>();
+    // The one member, copied: items() is a temporary proxy whose iterators must not outlive
+    // it (binding a reference into it read a dead stack object).
+    const auto member = s.begin();
+    const std::string key = member.key();
+    const nlohmann::json& value = member.value();
+    Bounds bounds;
     engine::ScriptSegment seg;
     if (key == "drive_m") {
+      bounds = {-1000.0, 1000.0, "a distance in metres"};
       seg.kind = engine::ScriptSegment::Kind::kDrive;
-      seg.distance_m = v;
     } else if (key == "turn_deg") {
+      bounds = {-3600.0, 3600.0, "a turn in degrees"};
       seg.kind = engine::ScriptSegment::Kind::kTurn;
-      seg.angle_rad = DegToRad(v);
     } else if (key == "wait_s") {
-      if (v < 0) throw UsageError(where + "/wait_s: expected a non-negative duration");
+      bounds = {0.0, 86400.0, "a wait in seconds"};
       seg.kind = engine::ScriptSegment::Kind::kWait;
-      seg.duration_s = v;
     } else {
-      throw UsageError(where + ": unknown segment \"" + key + "\"; expected drive_m, turn_deg or wait_s");
+      throw UsageError(where + ": unknown segment \"" + key.substr(0, 40) +
+                       "\"; expected drive_m, turn_deg or wait_s");
     }
+    if (!value.is_number()) {
+      throw UsageError(where + "/" + key + ": expected " + bounds.what + " in " +
+                       RangeText(bounds) + ", got " + value.dump().substr(0, 40));
+    }
+    const double v = value.get<double>();
+    if (const auto error = CheckNumber(v, bounds)) throw UsageError(where + "/" + key + ": " + *error);
+    seg.distance_m = seg.kind == engine::ScriptSegment::Kind::kDrive ? v : 0.0;
+    seg.angle_rad = seg.kind == engine::ScriptSegment::Kind::kTurn ? DegToRad(v) : 0.0;
+    seg.duration_s = seg.kind == engine::ScriptSegment::Kind::kWait ? v : 0.0;
     script.push_back(seg);
   }
   return script;
+}
+
+// Index of the sensor whose heading is nearest ψ (as the wall follower picks them).
+int NearestSensor(const worlds::RobotDef& robot, double psi_rad) {
+  int best = 0;
+  for (int i = 1; i < static_cast<int>(robot.sensors.size()); ++i) {
+    if (std::abs(WrapAngle(robot.sensors[i].robot_from_sensor.theta_rad - psi_rad)) <
+        std::abs(WrapAngle(robot.sensors[best].robot_from_sensor.theta_rad - psi_rad))) {
+      best = i;
+    }
+  }
+  return best;
 }
 
 }  // namespace
@@ -100,19 +143,91 @@ RunConfig MakeRunConfig(const RunOptions& o) {
   return config;
 }
 
+void CheckRunnable(const worlds::World& world, const RunConfig& config) {
+  const std::string file = world.source_path.empty() ? world.name : world.source_path;
+  const double encoder_hz = world.robot.encoder_rate_hz;
+  const double ratio = config.physics_rate_hz / encoder_hz;
+  if (ratio < 1.0 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+    std::string examples;
+    for (int k : {1, 2, 4, 5}) {
+      examples += (examples.empty() ? "" : k == 5 ? " or " : ", ") +
+                  HumanNumber(config.physics_rate_hz / k);
+    }
+    throw UsageError(file + ": /robot/encoder_rate_hz: expected an encoder rate that divides the "
+                     "physics rate (" + HumanNumber(config.physics_rate_hz) +
+                     " Hz, --physics-rate) a whole number of times, e.g. " + examples + ", got " +
+                     HumanNumber(encoder_hz));
+  }
+  if (config.controller.kind == "wall-follow") {
+    const worlds::RobotDef& robot = world.robot;
+    const std::size_t n = robot.sensors.empty() ? 2 : robot.sensors.size();
+    if (n < 2 || NearestSensor(robot, DegToRad(-90.0)) == NearestSensor(robot, DegToRad(-45.0))) {
+      throw UsageError(file + ": /robot/sensors: the wall-follow controller needs two IR sensors, "
+                       "one looking right (-90°) and one front-right (-45°), got " +
+                       std::to_string(n) + (n < 2 ? "" : " whose nearest to both is the same") +
+                       "; use --controller bounce or script");
+    }
+  }
+}
+
+namespace {
+
+// Set by SIGINT; the run stops at its next progress report (every 10 simulated seconds).
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void OnInterrupt(int) { g_interrupted = 1; }
+
+// Thrown out of the run when SIGINT arrived; carries the simulated time reached.
+struct Interrupted {
+  double time_s;
+};
+
+// Installs OnInterrupt for SIGINT while alive, restoring the previous handler after.
+class InterruptGuard {
+ public:
+  InterruptGuard() {
+    g_interrupted = 0;
+    struct sigaction action {};
+    action.sa_handler = OnInterrupt;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previous_);
+  }
+  ~InterruptGuard() { sigaction(SIGINT, &previous_, nullptr); }
+
+ private:
+  struct sigaction previous_ {};
+};
+
+}  // namespace
+
 int RunCommand(const RunOptions& o) {
   const worlds::World world = worlds::LoadWorld(o.world_path);
   const worlds::TrueMap true_map = worlds::ComputeTrueMap(world);
   const RunConfig config = MakeRunConfig(o);
+  CheckRunnable(world, config);
 
   // Every output is checked before the run starts, so a bad path or a missing ffmpeg costs
-  // nothing.
+  // nothing. The directory is locked first (two runs into one --out would interleave), then
+  // its outputs are checked, then each output's temporary file is created: a place that
+  // cannot be written is refused now (exit 2), and until the run is complete no output has
+  // its final name.
+  const std::filesystem::path dir(o.out_dir);
+  PrepareOutputDir(dir, {}, /*overwrite=*/true);  // exists, is a directory, can be written
+  const DirectoryLock lock(dir);
   std::vector<std::string> outputs = kRunOutputs;
   outputs.insert(outputs.end(), kTumOutputs.begin(), kTumOutputs.end());
-  PrepareOutputDir(o.out_dir, outputs, o.overwrite);
-  if (!o.png_path.empty()) CheckWritableFile(o.png_path, o.overwrite);
+  PrepareOutputDir(dir, outputs, o.overwrite);
+  RemoveStaleTemporaries(dir);  // left by runs killed before (we hold the lock)
+  OutputFile metrics_file(dir / "metrics.json");
+  OutputFile trajectory_file(dir / "trajectory.csv");
+  OutputFile map_file(dir / "map.json");
+  std::unique_ptr<OutputFile> png_file;
+  if (!o.png_path.empty()) {
+    CheckWritableFile(o.png_path, o.overwrite);
+    png_file = std::make_unique<OutputFile>(o.png_path);
+  }
   if (!o.frames_dir.empty()) PrepareOutputDir(o.frames_dir, {"frame_000000.png"}, o.overwrite);
   std::unique_ptr<render::VideoWriter> video;
+  std::filesystem::path video_temporary;
   if (!o.video_path.empty()) {
     CheckWritableFile(o.video_path, o.overwrite);
     try {
@@ -121,6 +236,11 @@ int RunCommand(const RunOptions& o) {
     } catch (const render::RenderError& e) {
       throw UsageError(std::string("--video ") + o.video_path + ": " + e.what());
     }
+    // ffmpeg picks the container from the extension: ".run.tmp-PID.mp4" beside run.mp4.
+    const std::filesystem::path target(o.video_path);
+    video_temporary = target.parent_path() / ("." + target.stem().string() + ".tmp-" +
+                                              std::to_string(::getpid()) +
+                                              target.extension().string());
   }
   const bool pictures = !o.png_path.empty() || !o.frames_dir.empty() || !o.video_path.empty();
   std::unique_ptr<render::Renderer> renderer;
@@ -134,12 +254,20 @@ int RunCommand(const RunOptions& o) {
         world, config.estimator != EstimatorKind::kNone,
         config.association == AssociationKind::kScenario);
   }
+  // Removes the video's temporary unless it was renamed (a failed or interrupted run).
+  struct RemoveOnExit {
+    std::filesystem::path path;
+    ~RemoveOnExit() {
+      if (!path.empty()) ::unlink(path.c_str());
+    }
+  } video_cleanup;
   if (!o.video_path.empty()) {
     render::VideoOptions vo;
-    vo.path = o.video_path;
+    vo.path = video_temporary.string();
     vo.width_px = o.width;
     vo.height_px = o.height;
     vo.fps = o.fps;
+    video_cleanup.path = video_temporary;
     video = std::make_unique<render::VideoWriter>(vo);
   }
 
@@ -163,20 +291,52 @@ int RunCommand(const RunOptions& o) {
   }
 
   ProgressBar bar(world.name, !o.quiet && ProgressBar::StderrIsTerminal());
-  const RunResult result = Run(world, config, observer, [&bar](double f) { bar.Update(f); });
+  RunResult result;
+  {
+    const InterruptGuard interrupt_guard;
+    try {
+      result = Run(world, config, observer, [&](double f) {
+        bar.Update(f);
+        if (g_interrupted) throw Interrupted{f * config.duration_s};
+      });
+    } catch (const Interrupted& stop) {
+      bar.Finish();
+      std::fprintf(stderr,
+                   "irslam: interrupted at %.1f of %.1f simulated seconds; nothing was written: "
+                   "%s keeps what it held before (its temporary files are removed)\n",
+                   stop.time_s, config.duration_s, dir.string().c_str());
+      return 130;  // 128 + SIGINT, as a shell reports it
+    }
+  }
   bar.Finish();
   if (video) video->Close();
-  if (!o.png_path.empty()) {
-    render::WritePng(renderer->Render(scenes->BuildFinal(result)), o.png_path);
+  if (png_file) {
+    const std::vector<unsigned char> png =
+        render::EncodePng(renderer->Render(scenes->BuildFinal(result)));
+    png_file->Write({reinterpret_cast<const char*>(png.data()), png.size()});
   }
 
   const RunMetrics metrics = ComputeMetrics(world, true_map, config, result);
-  const std::filesystem::path dir(o.out_dir);
-  WriteMetrics(dir / "metrics.json", metrics);
+  WriteMetrics(metrics_file, metrics);
+  WriteTrajectoryCsv(trajectory_file, result, world.robot.sensors.size());
+  WriteMapJson(map_file, result, config);
+  // Names are given when everything is written, metrics.json last: a directory whose
+  // metrics.json is new holds a complete run. An older metrics.json goes first, so that a
+  // kill between two renames never pairs old metrics with new files.
+  if (o.overwrite) ::unlink((dir / "metrics.json").c_str());
+  trajectory_file.Commit();
+  map_file.Commit();
   WriteTiming(dir / "timing.json", metrics);
-  WriteTrajectoryCsv(dir / "trajectory.csv", result, world.robot.sensors.size());
-  WriteMapJson(dir / "map.json", result, config);
   WriteTumTrajectories(dir, result);
+  if (png_file) png_file->Commit();
+  if (video) {
+    if (std::rename(video_temporary.c_str(), o.video_path.c_str()) != 0) {
+      throw OutputError(o.video_path + ": cannot rename " + video_temporary.string() +
+                        " to it: " + std::strerror(errno));
+    }
+    video_cleanup.path.clear();
+  }
+  metrics_file.Commit();
   if (!o.quiet) std::printf("%s\n", SummaryLine(metrics).c_str());
   return 0;
 }

@@ -35,12 +35,6 @@ ordered_json TrajectoryJson(const slam::TrajectoryMetrics& t) {
   return j;
 }
 
-std::ofstream OpenOut(const std::filesystem::path& path) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
-  return out;
-}
-
 const char* FeatureTypeName(slam::MapFeature::Type type) {
   switch (type) {
     case slam::MapFeature::Type::kWall: return "wall";
@@ -133,23 +127,17 @@ std::string MetricsToJson(const RunMetrics& m) {
   return j.dump(2) + "\n";
 }
 
-void WriteMetrics(const std::filesystem::path& path, const RunMetrics& metrics) {
-  std::ofstream out = OpenOut(path);
-  out << MetricsToJson(metrics);
-}
+void WriteMetrics(OutputFile& out, const RunMetrics& metrics) { out.Write(MetricsToJson(metrics)); }
 
 void WriteTiming(const std::filesystem::path& path, const RunMetrics& m) {
   ordered_json j;
   j["wall_time_s"] = Round(m.wall_time_s, 3);
   j["realtime_factor"] = Round(m.realtime_factor, 1);
   j["note"] = "wall-clock figures: they differ between runs of the same configuration (the other files do not)";
-  std::ofstream out = OpenOut(path);
-  out << j.dump(2) << "\n";
+  WriteOutputFile(path, j.dump(2) + "\n");
 }
 
-void WriteTrajectoryCsv(const std::filesystem::path& path, const RunResult& result,
-                        std::size_t num_sensors) {
-  std::ofstream out = OpenOut(path);
+void WriteTrajectoryCsv(OutputFile& out, const RunResult& result, std::size_t num_sensors) {
   std::string header =
       "time_s,true_x,true_y,true_theta,dr_x,dr_y,dr_theta,est_x,est_y,est_theta,"
       "est_cov_xx,est_cov_xy,est_cov_xtheta,est_cov_yy,est_cov_ytheta,est_cov_thetatheta,"
@@ -157,10 +145,8 @@ void WriteTrajectoryCsv(const std::filesystem::path& path, const RunResult& resu
   for (std::size_t i = 0; i < num_sensors; ++i) {
     header += ",ir" + std::to_string(i) + "_m,ir" + std::to_string(i) + "_status";
   }
-  out << header << "\n";
-  std::string line;
+  std::string line = header + "\n";
   for (const StepRecord& s : result.steps) {
-    line.clear();
     for (double v : {s.time_s, s.truth.x, s.truth.y, s.truth.theta_rad, s.dead_reckoning.x,
                      s.dead_reckoning.y, s.dead_reckoning.theta_rad, s.estimate.x, s.estimate.y,
                      s.estimate.theta_rad}) {
@@ -188,12 +174,15 @@ void WriteTrajectoryCsv(const std::filesystem::path& path, const RunResult& resu
                                                             : ",invalid";
     }
     line += '\n';
-    out << line;
+    if (line.size() >= (1u << 16)) {  // written in 64 KiB pieces
+      out.Write(line);
+      line.clear();
+    }
   }
+  out.Write(line);
 }
 
-void WriteMapJson(const std::filesystem::path& path, const RunResult& result,
-                  const RunConfig& config) {
+void WriteMapJson(OutputFile& out, const RunResult& result, const RunConfig& config) {
   ordered_json j;
   j["estimator"] = Name(config.estimator);
   j["association"] = Name(config.association);
@@ -216,8 +205,27 @@ void WriteMapJson(const std::filesystem::path& path, const RunResult& result,
     features.push_back(o);
   }
   j["features"] = features;
-  std::ofstream out = OpenOut(path);
-  out << j.dump(2) << "\n";
+  out.Write(j.dump(2) + "\n");
+}
+
+void WriteMetrics(const std::filesystem::path& path, const RunMetrics& metrics) {
+  OutputFile out(path);
+  WriteMetrics(out, metrics);
+  out.Commit();
+}
+
+void WriteTrajectoryCsv(const std::filesystem::path& path, const RunResult& result,
+                        std::size_t num_sensors) {
+  OutputFile out(path);
+  WriteTrajectoryCsv(out, result, num_sensors);
+  out.Commit();
+}
+
+void WriteMapJson(const std::filesystem::path& path, const RunResult& result,
+                  const RunConfig& config) {
+  OutputFile out(path);
+  WriteMapJson(out, result, config);
+  out.Commit();
 }
 
 std::string SummaryLine(const RunMetrics& m) {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/output_guard.h"
 #include "apps/run_metrics.h"
 
 namespace irslam::app {
@@ -13,6 +14,11 @@ inline const std::vector<std::string> kRunOutputs = {"metrics.json", "trajectory
                                                      "map.json", "timing.json"};
 
 std::string MetricsToJson(const RunMetrics& metrics);
+// Each writes one file's bytes into `out` (checked writes; the caller commits it).
+void WriteMetrics(OutputFile& out, const RunMetrics& metrics);
+void WriteTrajectoryCsv(OutputFile& out, const RunResult& result, std::size_t num_sensors);
+void WriteMapJson(OutputFile& out, const RunResult& result, const RunConfig& config);
+// The same into a file of that name (written under a temporary name, renamed when complete).
 void WriteMetrics(const std::filesystem::path& path, const RunMetrics& metrics);
 // timing.json: wall time and real-time factor, kept out of metrics.json so that every other
 // output of a run is byte-identical for the same configuration.

@@ -1,5 +1,7 @@
 #include "apps/tum_trajectory.h"
 
+#include "apps/output_guard.h"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -10,10 +12,20 @@ namespace {
 
 void WriteTum(const std::filesystem::path& path, const std::vector<StepRecord>& steps,
               Pose2 StepRecord::*track, const char* what) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
-  out << "# irslam " << what << ": timestamp tx ty tz qx qy qz qw (m, z = 0, yaw as quaternion)\n";
-  for (const StepRecord& s : steps) out << TumRow(s.time_s, s.*track) << '\n';
+  // Checked writes under a temporary name, renamed when complete (apps/output_guard.h).
+  OutputFile out(path);
+  std::string text = std::string("# irslam ") + what +
+                     ": timestamp tx ty tz qx qy qz qw (m, z = 0, yaw as quaternion)\n";
+  for (const StepRecord& s : steps) {
+    text += TumRow(s.time_s, s.*track);
+    text += '\n';
+    if (text.size() >= (1u << 16)) {
+      out.Write(text);
+      text.clear();
+    }
+  }
+  out.Write(text);
+  out.Commit();
 }
 
 }  // namespace

@@ -17,12 +17,8 @@
 namespace irslam::app {
 namespace {
 
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw UsageError(path + ": cannot open for writing");
-  out << text;
-  if (!out) throw UsageError(path + ": write failed");
-}
+// Checked and renamed when complete (OutputFile): a failed write is exit 1, the file named.
+void WriteText(const std::string& path, const std::string& text) { WriteOutputFile(path, text); }
 
 }  // namespace
 
@@ -59,7 +55,9 @@ int RenderCommand(const RenderOptions& options) {
   ro.width_px = options.width;
   ro.height_px = options.height;
   render::Renderer renderer(ro);
-  render::WritePng(renderer.Render(render::MakeWorldPreview(world)), options.out_path);
+  const std::vector<unsigned char> png =
+      render::EncodePng(renderer.Render(render::MakeWorldPreview(world)));
+  WriteOutputFile(options.out_path, {reinterpret_cast<const char*>(png.data()), png.size()});
   return 0;
 }
 
@@ -74,7 +72,8 @@ int ImportR2vCommand(const ImportOptions& options) {
   const worlds::World world = worlds::ImportR2v(options.plan_path, import, &report);
   const std::string json = worlds::WorldToJson(world);
   if (options.out_path.empty()) {
-    std::cout << json;
+    std::cout << json << std::flush;
+    if (!std::cout) throw OutputError("standard output: write failed");
   } else {
     WriteText(options.out_path, json);
   }

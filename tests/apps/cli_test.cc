@@ -2,7 +2,9 @@
 // and cause, outputs never overwritten unasked, byte-identical outputs for a seed.
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -10,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -130,6 +133,265 @@ TEST(CliTest, UnsupportedVideoExtensionExitsTwo) {
                           (out / "run.avi").string() + " --out " + out.string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("run.avi"), std::string::npos) << r.output;
+  fs::remove_all(out);
+}
+
+
+// --- Hostile input (issue 13): every value checked where it enters, exit 2 with a message
+// naming the option or file, the place and the valid range; failed writes exit 1. -------
+
+const std::string kSource = IRSLAM_SOURCE_DIR;
+const std::string kRect = kWorlds + "rectangle.json";
+const std::string kPlan = kSource + "/data/r2v_lifull/07285a6938a6da95b630a01ecaa7463f_0001.txt";
+
+struct HostileCase {
+  const char* name;
+  std::string args;       // after "irslam"; OUT stands for a fresh output path
+  int status;
+  std::string expected;   // a substring of the message
+};
+
+std::ostream& operator<<(std::ostream& out, const HostileCase& c) { return out << c.name; }
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const fs::path p = fs::temp_directory_path() / ("irslam_cli_" + name + "_" + std::to_string(::getpid()));
+  std::ofstream(p, std::ios::binary) << text;
+  return p.string();
+}
+
+std::string OneSensorWorld() {
+  return WriteTemp("one_sensor.json", R"({"name": "one sensor",
+    "walls": [{"points": [[-0.05, -0.05], [4.05, -0.05], [4.05, 3.05], [-0.05, 3.05]], "closed": true}],
+    "start": {"x": 1, "y": 1}, "robot": {"sensors": [{"x": 0, "y": -0.17, "heading_deg": -90}]}})");
+}
+
+std::vector<HostileCase> HostileCases() {
+  const std::string run = "run " + kRect + " -q --out OUT ";
+  return {
+      {"duration_nan", run + "--duration nan", 2,
+       "--duration: expected simulated seconds in [0.1, 86400] as a decimal number, got \"nan\""},
+      {"duration_1e308", run + "--duration 1e308", 2,
+       "--duration: expected simulated seconds in [0.1, 86400], got 1e+308"},
+      {"duration_1e12", run + "--duration 1e12", 2, "in [0.1, 86400], got 1e+12"},
+      {"duration_negative", run + "--duration -5", 2, "in [0.1, 86400], got -5"},
+      {"duration_hex", run + "--duration 0x10", 2, "as a decimal number, got \"0x10\""},
+      {"calibrate_duration_nan", "calibrate-odometry " + kRect + " --duration nan", 2,
+       "--duration: expected simulated seconds in [0.1, 86400] as a decimal number"},
+      {"fps_nan", run + "--fps nan", 2, "--fps: expected video frames per second in [1, 120]"},
+      {"speedup_nan", run + "--speedup nan", 2,
+       "--speedup: expected simulated seconds per video second in [0.1, 1000]"},
+      {"physics_rate_nan", run + "--physics-rate nan", 2,
+       "--physics-rate: expected physics steps per second in [50, 2000]"},
+      {"physics_rate_1e308_human", run + "--physics-rate 1e308", 2,
+       "--physics-rate: expected physics steps per second in [50, 2000], got 1e+308"},
+      {"wheel_tolerance_nan", run + "--wheel-tolerance nan", 2,
+       "--wheel-tolerance: expected relative wheel radius sigma in [0, 0.05]"},
+      {"speed_nan", run + "--speed nan", 2, "--speed: expected cruise speed in m/s in [0.02, 0.3]"},
+      {"follow_distance_nan", run + "--follow-distance nan", 2,
+       "--follow-distance: expected wall-following distance in metres in [0.12, 0.6]"},
+      {"odometry_noise_nan", run + "--odometry-noise nan,nan", 2,
+       "expected odometry noise a_u (sigma per count) in [0, 1] as a decimal number"},
+      {"odometry_noise_b_nan", run + "--odometry-noise 0.03,nan", 2,
+       "expected odometry noise b_u in counts in [0, 100] as a decimal number"},
+      {"seed_minus_one", run + "--seed -1", 2,
+       "--seed: expected a seed: a decimal integer in [0, 18446744073709551615], got \"-1\""},
+      {"seed_two_to_the_64", run + "--seed 18446744073709551616", 2,
+       "--seed: expected a seed: a decimal integer in [0, 18446744073709551615], got "
+       "\"18446744073709551616\""},
+      {"seed_hex", run + "--seed 0x10", 2, "got \"0x10\""},
+      {"width_fraction", run + "--width 12.5", 2,
+       "--width: expected frame width in pixels in [64, 7680] as a decimal integer, got \"12.5\""},
+      {"mc_runs_negative", "mc " + kRect + " --runs -5 --out OUT", 2,
+       "--runs: expected number of runs in [1, 100000], got -5"},
+      {"generate_rooms_overflow", "generate --rooms 99999999999999999999 -o OUT", 2,
+       "--rooms: expected number of rooms in [1, 40] as a decimal integer"},
+      {"import_px_per_m_nan", "import-r2v " + kPlan + " --px-per-m nan -o OUT", 2,
+       "--px-per-m: expected plan scale in pixels per metre in [1, 10000] as a decimal number"},
+      {"import_thickness_1mm", "import-r2v " + kPlan + " --px-per-m 48.7 --thickness 1e-3 -o OUT", 2,
+       "--thickness: expected wall thickness in metres in [0.02, 0.5], got 0.001"},
+      {"physics_rate_not_a_multiple", run + "--duration 1 --physics-rate 150", 2,
+       "rectangle.json: /robot/encoder_rate_hz: expected an encoder rate that divides the physics "
+       "rate (150 Hz, --physics-rate) a whole number of times, e.g. 150, 75, 37.5 or 30, got 100"},
+      {"wall_follower_with_one_sensor", "run " + OneSensorWorld() + " -q --duration 1 --out OUT", 2,
+       "/robot/sensors: the wall-follow controller needs two IR sensors"},
+      {"png_into_proc", run + "--duration 1 --png /proc/irslam.png", 2,
+       "/proc/irslam.png: cannot write into /proc"},
+      {"png_into_missing_directory", run + "--duration 1 --png /nonexistent/final.png", 2,
+       "/nonexistent/final.png: directory /nonexistent does not exist"},
+      {"video_into_proc", run + "--duration 1 --video /proc/irslam.mp4", 2,
+       "/proc/irslam.mp4: cannot write into /proc"},
+      {"render_into_proc", "render " + kRect + " -o /proc/irslam.png", 2,
+       "/proc/irslam.png: cannot write into /proc"},
+      {"out_under_proc", "run " + kRect + " -q --duration 1 --out /proc/irslam_out", 2,
+       "/proc/irslam_out: cannot create directory"},
+      {"script_distance_1e300",
+       run + "--duration 1 --controller script --script " +
+           WriteTemp("script_far.json", R"([{"drive_m": 1e300}])"),
+       2, "/0/drive_m: expected a distance in metres in [-1000, 1000], got 1e+300"},
+      {"script_unknown_segment",
+       run + "--duration 1 --controller script --script " +
+           WriteTemp("script_fly.json", R"([{"drive_m": 1}, {"fly_m": 2}])"),
+       2, "/1: unknown segment \"fly_m\"; expected drive_m, turn_deg or wait_s"},
+      {"generate_to_full_device", "generate --rooms 2 -o /dev/full", 1,
+       "/dev/full: write failed: No space left on device"},
+      {"import_to_full_device", "import-r2v " + kPlan + " --px-per-m 48.7 -o /dev/full", 1,
+       "/dev/full: write failed: No space left on device"},
+  };
+}
+
+class HostileCliTest : public testing::TestWithParam<HostileCase> {};
+
+TEST_P(HostileCliTest, ExitsWithTheStatusAndMessage) {
+  const HostileCase& c = GetParam();
+  const fs::path out = TempDir(std::string("hostile_") + c.name);
+  std::string args = c.args;
+  for (std::size_t at; (at = args.find("OUT")) != std::string::npos;) args.replace(at, 3, out.string());
+  const Result r = Irslam(args);
+  EXPECT_EQ(r.status, c.status) << r.output;
+  EXPECT_NE(r.output.find(c.expected), std::string::npos) << "expected \"" << c.expected << "\" in\n"
+                                                          << r.output;
+  EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+  EXPECT_LT(r.output.size(), 600u) << "a message a person reads, not a dump: " << r.output;
+  fs::remove_all(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Inputs, HostileCliTest, testing::ValuesIn(HostileCases()),
+                         [](const testing::TestParamInfo<HostileCase>& info) {
+                           return std::string(info.param.name);
+                         });
+
+TEST(CliTest, ReadsIntegersAsDecimalNeverOctal) {
+  const fs::path a = TempDir("seed_010"), b = TempDir("seed_10");
+  const std::string args = "run " + kRect + " --duration 2 -q ";
+  ASSERT_EQ(Irslam(args + "--seed 010 --out " + a.string()).status, 0);
+  ASSERT_EQ(Irslam(args + "--seed 10 --out " + b.string()).status, 0);
+  EXPECT_NE(Slurp(a / "metrics.json").find("\"seed\": 10,"), std::string::npos);
+  EXPECT_EQ(Slurp(a / "trajectory.csv"), Slurp(b / "trajectory.csv"));
+}
+
+TEST(CliTest, ScriptControllerDrivesAValidScript) {
+  // 1 m out, a half turn, 1 m back: the robot ends where it started (within slip).
+  const std::string script =
+      WriteTemp("script_ok.json", R"([{"drive_m": 1.0}, {"turn_deg": 180}, {"drive_m": 1.0}, {"wait_s": 1}])");
+  const fs::path out = TempDir("script_ok");
+  const Result r = Irslam("run " + kRect + " -q --duration 30 --controller script --script " +
+                          script + " --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string metrics = Slurp(out / "metrics.json");
+  const std::size_t at = metrics.find("\"distance_m\": ");
+  ASSERT_NE(at, std::string::npos);
+  const double distance = std::stod(metrics.substr(at + 14));
+  EXPECT_GT(distance, 1.9);  // both legs driven (the turn in place adds almost nothing)
+  EXPECT_LT(distance, 2.3);
+}
+
+// Starts `irslam run` in the background, returning its pid; output to `log`.
+pid_t StartRun(const std::string& args, const fs::path& log) {
+  const std::string command = std::string(IRSLAM_EXE) + " " + args + " >" + log.string() + " 2>&1 & echo $!";
+  FILE* pipe = popen(command.c_str(), "r");
+  int pid = -1;
+  if (pipe && std::fscanf(pipe, "%d", &pid) != 1) pid = -1;
+  if (pipe) pclose(pipe);
+  return pid;
+}
+
+// Waits until the run has created its temporary outputs (it is past every check and
+// simulating), at most 60 s.
+bool WaitForTemporaries(const fs::path& dir) {
+  for (int i = 0; i < 6000; ++i) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      if (e.path().filename().string().rfind(".trajectory.csv.tmp-", 0) == 0) return true;
+    }
+    usleep(10000);
+  }
+  return false;
+}
+
+// True while `pid` runs (a zombie, which nobody may reap here, counts as ended).
+bool Alive(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text;
+  if (!std::getline(stat, text)) return false;
+  const std::size_t paren = text.rfind(')');
+  return paren != std::string::npos && paren + 2 < text.size() && text[paren + 2] != 'Z';
+}
+
+// Waits up to 60 s for `pid` to end: 0 when it did.
+int WaitStatus(pid_t pid) {
+  for (int i = 0; i < 6000 && Alive(pid); ++i) usleep(10000);
+  return Alive(pid) ? -1 : 0;
+}
+
+std::vector<std::string> VisibleFiles(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name[0] != '.') names.push_back(name);
+  }
+  return names;
+}
+
+TEST(CliTest, KilledRunLeavesNoOutputThatLooksFinished) {
+  for (int sig : {SIGKILL, SIGINT}) {
+    SCOPED_TRACE(sig == SIGKILL ? "SIGKILL" : "SIGINT");
+    const fs::path out = TempDir(sig == SIGKILL ? "kill9" : "kill2");
+    fs::create_directories(out);
+    const fs::path log = out.string() + ".log";
+    const pid_t pid = StartRun("run " + kRect + " -q --duration 20000 --out " + out.string(), log);
+    ASSERT_GT(pid, 0);
+    ASSERT_TRUE(WaitForTemporaries(out)) << Slurp(log);
+    ASSERT_EQ(kill(pid, sig), 0);
+    ASSERT_EQ(WaitStatus(pid), 0);
+    // Nothing has a final name: no metrics.json saying 20000 s beside a cut trajectory.
+    EXPECT_TRUE(VisibleFiles(out).empty()) << VisibleFiles(out).front();
+    if (sig == SIGINT) {
+      EXPECT_NE(Slurp(log).find("interrupted at "), std::string::npos) << Slurp(log);
+      EXPECT_NE(Slurp(log).find("nothing was written"), std::string::npos) << Slurp(log);
+      for (const auto& e : fs::directory_iterator(out)) {  // its temporaries are gone too
+        EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+      }
+    }
+    // The next run into the directory clears what the killed one left and completes.
+    ASSERT_EQ(Irslam("run " + kRect + " -q --duration 2 --out " + out.string()).status, 0);
+    for (const auto& e : fs::directory_iterator(out)) {
+      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+    }
+    EXPECT_TRUE(fs::exists(out / "metrics.json"));
+    fs::remove_all(out);
+    fs::remove(log);
+  }
+}
+
+TEST(CliTest, SecondRunIntoTheSameOutIsRefusedWhileTheFirstWrites) {
+  const fs::path out = TempDir("lock");
+  fs::create_directories(out);
+  const fs::path log = out.string() + ".log";
+  const pid_t pid = StartRun("run " + kRect + " -q --duration 20000 --out " + out.string(), log);
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(WaitForTemporaries(out)) << Slurp(log);
+  const Result second = Irslam("run " + kRect + " -q --duration 2 --overwrite --out " + out.string());
+  kill(pid, SIGKILL);
+  WaitStatus(pid);
+  EXPECT_EQ(second.status, 2);
+  EXPECT_NE(second.output.find("another irslam run is writing into this directory"), std::string::npos)
+      << second.output;
+  fs::remove_all(out);
+  fs::remove(log);
+}
+
+TEST(CliTest, FullDiskWhileWritingTheTrajectoryIsExitOneNamingTheFile) {
+  // A file size limit of 64 KiB makes write() fail with EFBIG once trajectory.csv passes it,
+  // as a full disk would (SIGXFSZ ignored, so the write returns the error).
+  const fs::path out = TempDir("full_disk");
+  const Result r = Irslam("run " + kRect + " -q --duration 60 --out " + out.string(),
+                          "ulimit -f 64; trap '' XFSZ;");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("trajectory.csv: write failed: File too large"), std::string::npos)
+      << r.output;
+  // Nothing looks complete: no metrics.json, no cut trajectory.csv under its name.
+  EXPECT_FALSE(fs::exists(out / "metrics.json"));
+  EXPECT_FALSE(fs::exists(out / "trajectory.csv"));
   fs::remove_all(out);
 }
 
