@@ -19,6 +19,8 @@
 
 #include "core/angle.h"
 #include "worlds/true_map.h"
+#include "worlds/world_limits.h"
+#include "worlds/world_loader.h"
 
 namespace irslam::worlds {
 namespace {
@@ -31,6 +33,13 @@ using BgLine = bg::model::linestring<BgPoint>;
 
 // Icons that are real, solid fixtures a vacuum robot drives around. `special` is left out:
 // its box often covers a whole utility space rather than one object.
+// Plans are a few KB with under 200 lines; these bound what any plan can cost.
+constexpr std::size_t kMaxPlanBytes = 4u << 20;
+constexpr std::size_t kMaxPlanElements = 10000;
+constexpr double kMaxPixel = 1.0e6;  // |x|, |y| in pixels: raster images are < 10⁴ px wide
+// A fixture icon larger than this on a side is not a fixture (a bathtub is under 2 m).
+constexpr double kMaxFixtureSide_m = 4.0;
+
 constexpr std::string_view kFixtureCategories[] = {"bathtub", "toilet", "washing_basin",
                                                    "cooking_counter"};
 
@@ -602,24 +611,18 @@ double RoundMm(double v) {
 Vec2 RoundMm(Vec2 v) { return {RoundMm(v.x), RoundMm(v.y)}; }
 
 void ValidateOptions(const R2vImportOptions& o, const std::string& source) {
-  auto bad = [&](const std::string& what) {
-    throw WorldError(source + ": import option " + what);
+  auto check = [&](const char* name, double v, double lo, double hi, const char* what) {
+    if (std::isfinite(v) && v >= lo && v <= hi) return;
+    std::ostringstream out;
+    out << source << ": import option " << name << ": expected " << what << " in [" << lo
+        << ", " << hi << "], got " << v;
+    throw WorldError(out.str());
   };
-  if (!std::isfinite(o.px_per_m) || o.px_per_m <= 0.0) {
-    bad("px_per_m: expected a scale > 0 in pixels per metre (see the plan README's est. px/m), "
-        "got " + std::to_string(o.px_per_m));
-  }
-  if (!std::isfinite(o.snap_px) || o.snap_px < 0.0) {
-    bad("snap_px: expected a tolerance ≥ 0 in pixels, got " + std::to_string(o.snap_px));
-  }
-  if (!std::isfinite(o.wall_thickness_m) || o.wall_thickness_m <= 0.0 ||
-      o.wall_thickness_m > 1.0) {
-    bad("wall_thickness_m: expected a thickness in (0, 1] m, got " +
-        std::to_string(o.wall_thickness_m));
-  }
-  if (!std::isfinite(o.start_margin_m) || o.start_margin_m < 0.0) {
-    bad("start_margin_m: expected a margin ≥ 0 m, got " + std::to_string(o.start_margin_m));
-  }
+  check("px_per_m", o.px_per_m, 1.0, 10000.0,
+        "a scale in pixels per metre (see the plan README's est. px/m)");
+  check("snap_px", o.snap_px, 0.0, 20.0, "a snapping tolerance in pixels");
+  check("wall_thickness_m", o.wall_thickness_m, kWallThickness_m.lo, 1.0, "a thickness in metres");
+  check("start_margin_m", o.start_margin_m, 0.0, 1.0, "a margin in metres");
 }
 
 }  // namespace
@@ -650,7 +653,8 @@ R2vPlan ParseR2vPlan(const std::string& text, const std::string& source_name) {
     const std::string where = source_name + ":" + std::to_string(line_no) + ": ";
     if (fields.size() != 7) {
       throw WorldError(where + "expected 7 tab-separated fields 'x1 y1 x2 y2 category aux1 "
-                       "aux2', got " + std::to_string(fields.size()) + " in " + Quoted(line));
+                       "aux2', got " + std::to_string(fields.size()) + " in " +
+                       Quoted(line.size() > 80 ? line.substr(0, 77) + "..." : line));
     }
     double xy[4];
     for (int i = 0; i < 4; ++i) {
@@ -658,12 +662,17 @@ R2vPlan ParseR2vPlan(const std::string& text, const std::string& source_name) {
       const auto [ptr, ec] = std::from_chars(f.data(), f.data() + f.size(), xy[i]);
       if (f.empty() || ec != std::errc() || ptr != f.data() + f.size() || !std::isfinite(xy[i])) {
         throw WorldError(where + "field " + std::to_string(i + 1) + " (" + kFieldNames[i] +
-                         "): expected a number of pixels, got " + Quoted(f));
+                         "): expected a number of pixels, got " + Quoted(f.substr(0, 40)));
+      }
+      if (std::abs(xy[i]) > kMaxPixel) {
+        throw WorldError(where + "field " + std::to_string(i + 1) + " (" + kFieldNames[i] +
+                         "): expected a number of pixels in [-1e+06, 1e+06], got " +
+                         Quoted(f.substr(0, 40)));
       }
     }
     if (!IsCategoryName(fields[4])) {
       throw WorldError(where + "field 5 (category): expected a name like wall, door or bedroom, "
-                       "got " + Quoted(fields[4]));
+                       "got " + Quoted(fields[4].substr(0, 40)));
     }
     for (int i = 5; i < 7; ++i) {
       const std::string_view f = fields[i];
@@ -671,8 +680,12 @@ R2vPlan ParseR2vPlan(const std::string& text, const std::string& source_name) {
       const auto [ptr, ec] = std::from_chars(f.data(), f.data() + f.size(), value);
       if (f.empty() || ec != std::errc() || ptr != f.data() + f.size()) {
         throw WorldError(where + "field " + std::to_string(i + 1) + " (" + kFieldNames[i] +
-                         "): expected an integer, got " + Quoted(f));
+                         "): expected an integer, got " + Quoted(f.substr(0, 40)));
       }
+    }
+    if (plan.elements.size() >= kMaxPlanElements) {
+      throw WorldError(where + "expected at most " + std::to_string(kMaxPlanElements) +
+                       " element lines in a plan, got more");
     }
     R2vElement e;
     e.a_px = {xy[0], xy[1]};
@@ -752,6 +765,19 @@ World ImportR2vPlan(const R2vPlan& plan, const R2vImportOptions& options,
   }
   const double s = options.px_per_m;
   auto to_m = [&](Vec2 p) { return Vec2{(p.x - x_min) / s, (y_max - p.y) / s}; };
+  {
+    double x_max = x_min, y_min = y_max;
+    for (const Seg& w : walls_px) {
+      x_max = std::max({x_max, w.a.x, w.b.x});
+      y_min = std::min({y_min, w.a.y, w.b.y});
+    }
+    const double width_m = (x_max - x_min) / s, height_m = (y_max - y_min) / s;
+    if (width_m > kMaxCoordinate_m || height_m > kMaxCoordinate_m) {
+      refuse("its walls span " + FormatM(width_m) + " m × " + FormatM(height_m) + " m at " +
+             FormatM(s) + " px/m; a world is at most " + FormatM(kMaxCoordinate_m) +
+             " m across — is px_per_m right?");
+    }
+  }
   const double snap_m = options.snap_px / s;
   const double half_t = 0.5 * options.wall_thickness_m;
 
@@ -944,6 +970,9 @@ World ImportR2vPlan(const R2vPlan& plan, const R2vImportOptions& options,
       const Vec2 lo{std::min(p.x, q.x), std::min(p.y, q.y)};
       const Vec2 hi{std::max(p.x, q.x), std::max(p.y, q.y)};
       if (hi.x - lo.x < 0.02 || hi.y - lo.y < 0.02) continue;  // degenerate icon
+      // Outside the walls' box or larger than any fixture: an annotation slip, not an object.
+      if (hi.x - lo.x > kMaxFixtureSide_m || hi.y - lo.y > kMaxFixtureSide_m) continue;
+      if (lo.x < -1.0 || lo.y < -1.0 || hi.x > kMaxCoordinate_m || hi.y > kMaxCoordinate_m) continue;
       ObstacleDef obstacle;
       obstacle.polygon = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
       BgPolygon poly;
@@ -1023,6 +1052,13 @@ World ImportR2vPlan(const R2vPlan& plan, const R2vImportOptions& options,
       }
     }
   }
+  // What is written must load: the loader's every check (ranges, edges, the robot body's
+  // clearance at the start), on the very text `import-r2v` writes.
+  try {
+    ParseWorld(WorldToJson(world), source);
+  } catch (const WorldError& e) {
+    refuse(std::string("the imported world does not validate: ") + e.what());
+  }
   if (report_out) *report_out = report;
   return world;
 }
@@ -1031,9 +1067,15 @@ World ImportR2v(const std::string& plan_path, const R2vImportOptions& options,
                 R2vImportReport* report) {
   std::ifstream in(plan_path, std::ios::binary);
   if (!in) throw WorldError(plan_path + ": cannot open the plan file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  R2vPlan plan = ParseR2vPlan(text.str(), plan_path);
+  std::string text;
+  char chunk[1 << 16];
+  while (text.size() <= kMaxPlanBytes && in.read(chunk, sizeof chunk).gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  }
+  if (text.size() > kMaxPlanBytes) {
+    throw WorldError(plan_path + ": expected a plan file of at most 4 MiB");
+  }
+  R2vPlan plan = ParseR2vPlan(text, plan_path);
   R2vImportOptions named = options;
   if (named.name.empty()) named.name = R2vWorldName(plan_path);
   return ImportR2vPlan(plan, named, report);

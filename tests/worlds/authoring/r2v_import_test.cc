@@ -332,6 +332,68 @@ void ExpectImportError(const std::string& text, double px_per_m, const std::stri
   }
 }
 
+// Hostile plan fixtures (tests/worlds/authoring/plans/NAME.txt): each is refused at 50 px/m
+// with the message of NAME.expect, beginning with the file name.
+const std::string kPlanFixtureDir = std::string(IRSLAM_SOURCE_DIR) + "/tests/worlds/authoring/plans";
+
+std::vector<std::string> PlanFixtureNames() {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(kPlanFixtureDir)) {
+    if (entry.path().extension() == ".txt") names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+class HostilePlanTest : public testing::TestWithParam<std::string> {};
+
+TEST_P(HostilePlanTest, IsRefusedNamingTheFileAndCause) {
+  const std::string path = kPlanFixtureDir + "/" + GetParam() + ".txt";
+  std::ifstream expect_in(kPlanFixtureDir + "/" + GetParam() + ".expect");
+  std::string expected;
+  std::getline(expect_in, expected);
+  ASSERT_FALSE(expected.empty());
+  R2vImportOptions options;
+  options.px_per_m = 50.0;
+  try {
+    ImportR2v(path, options);
+    ADD_FAILURE() << path << " imported";
+  } catch (const WorldError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind(path, 0), 0u) << message;
+    EXPECT_NE(message.find(expected), std::string::npos) << "expected \"" << expected << "\" in\n  " << message;
+    EXPECT_LT(message.size(), 400u) << message;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Plans, HostilePlanTest, testing::ValuesIn(PlanFixtureNames()),
+                         [](const testing::TestParamInfo<std::string>& info) { return info.param; });
+
+TEST(R2vImportTest, RefusesAPlanOfMoreThanTenThousandLines) {
+  std::string text;
+  for (int i = 0; i < 10001; ++i) text += Line(0, i, 10, i, "wall");
+  try {
+    ParseR2vPlan(text, "long.txt");
+    ADD_FAILURE() << "accepted";
+  } catch (const WorldError& e) {
+    EXPECT_NE(std::string(e.what()).find("long.txt:10001: expected at most 10000 element lines"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(R2vImportTest, LeavesOutFixtureBoxesNoFixtureCouldBe) {
+  // A "toilet" box of 2000 × 2000 px (40 m at 50 px/m) over the whole flat: an annotation
+  // slip. It is not made an obstacle (it would bury the start), and the world validates.
+  R2vImportOptions options;
+  options.px_per_m = 50.0;
+  options.keep_fixtures = true;
+  const std::string plan = HandPlan() + Line(-800, -800, 1200, 1200, "toilet");
+  const World world = ImportR2vPlan(ParseR2vPlan(plan, "slip.txt"), options);
+  EXPECT_TRUE(world.obstacles.empty());
+  EXPECT_NO_THROW(ParseWorld(WorldToJson(world), "slip.json"));
+}
+
 TEST(R2vImportTest, RefusesMissingScale) {
   ExpectImportError(HandPlan(), 0.0, "plan.txt: import option px_per_m");
 }
