@@ -97,9 +97,23 @@ void MergePieces(const std::vector<Vec2>& poly, std::vector<std::vector<int>>& p
   }
 }
 
+// Box2D's b2PolygonShape::Set welds vertices closer than half its linear slop (2.5 mm) and
+// asserts when fewer than 3 are left; 3 mm keeps clear of its float arithmetic.
+constexpr double kBox2dWeldDistance_m = 0.003;
+
+// Adds the hull of `points` unless Box2D could not take it: a sliver under ~3 mm wide (a
+// joint of a nearly straight thin wall) is left out — the robot cannot enter such a gap.
 void AddIfSolid(std::vector<ConvexPolygon>& out, std::vector<Vec2> points) {
   ConvexPolygon hull = ConvexHull(std::move(points));
-  if (hull.size() >= 3 && SignedArea(hull) > 1e-6) out.push_back(std::move(hull));
+  if (hull.size() < 3 || SignedArea(hull) <= 1e-6) return;
+  std::vector<Vec2> welded;
+  for (Vec2 p : hull) {
+    bool near = false;
+    for (Vec2 q : welded) near = near || Distance(p, q) < kBox2dWeldDistance_m;
+    if (!near) welded.push_back(p);
+  }
+  if (welded.size() < 3 || SignedArea(ConvexHull(welded)) <= 1e-6) return;
+  out.push_back(std::move(hull));
 }
 
 }  // namespace
