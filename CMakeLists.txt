@@ -15,8 +15,25 @@ option(IRSLAM_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(IRSLAM_BUILD_EXAMPLES "Build the examples" ON)
 option(IRSLAM_CHECK_INVARIANTS "Costly invariant checks (covariance symmetric PSD)" OFF)
 
+# Sanitizers for every target of the build (make test-sanitize: address,undefined) and the
+# libFuzzer targets of fuzz/ (make fuzz, clang only).
+set(IRSLAM_SANITIZE "" CACHE STRING "Sanitizers for the whole build, e.g. address,undefined")
+option(IRSLAM_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang)" OFF)
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# RelWithDebInfo keeps assert() on (STYLE §10: asserts stay on in Debug and RelWithDebInfo);
+# CMake's default flags for it define NDEBUG.
+string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
+string(REPLACE "-DNDEBUG" "" CMAKE_C_FLAGS_RELWITHDEBINFO "${CMAKE_C_FLAGS_RELWITHDEBINFO}")
+if(IRSLAM_SANITIZE)
+  add_compile_options(-fsanitize=${IRSLAM_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${IRSLAM_SANITIZE})
+endif()
+if(IRSLAM_BUILD_FUZZERS)
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
@@ -53,4 +70,7 @@ if(IRSLAM_BUILD_BENCHMARKS)
 endif()
 if(IRSLAM_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(IRSLAM_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

@@ -10,6 +10,10 @@ packages=(
   libcli11-dev libboost-dev libgtest-dev libgmock-dev libbenchmark-dev ffmpeg
   libssl-dev python3-matplotlib parallel
 )
+# `setup.sh fuzz`: also clang, for the libFuzzer targets (make fuzz).
+if [ "${1:-}" = fuzz ]; then
+  packages+=(clang)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
