@@ -26,8 +26,8 @@ int main(int argc, char** argv) {
     const worlds::World world = worlds::LoadWorld(argv[1]);
     app::RunConfig config;
     config.duration_s = argc > 3 ? std::atof(argv[3]) : 120.0;
-    config.estimator = "fej";
-    config.association = "scenario";
+    config.estimator = app::EstimatorKind::kFej;
+    config.association = app::AssociationKind::kScenario;
 
     // Loop: physics → sensors → estimator, then scoring against ground truth.
     const app::RunResult result = app::Run(world, config);
@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
     std::printf("%s: SLAM ATE %.4f m, dead reckoning %.4f m, walls %d/%d found\n", world.name.c_str(),
                 m.slam->ate_rmse_m, m.odometry.ate_rmse_m, m.map.walls_found, m.map.walls_seen);
     render::Renderer renderer;
-    render::WritePng(renderer.Render(app::SceneBuilder(world, config.estimator, true).BuildFinal(result)),
+    render::WritePng(renderer.Render(app::SceneBuilder(world, /*with_estimate=*/true, /*scenario=*/true).BuildFinal(result)),
                      argv[2]);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "score_world: %s\n", e.what());
