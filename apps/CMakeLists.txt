@@ -21,6 +21,7 @@ add_library(irslam_app
   file_hash.cc
   cli_hints.cc
   version.cc
+  run_config_io.cc
 )
 add_library(irslam::app ALIAS irslam_app)
 target_link_libraries(irslam_app

@@ -1,37 +1,93 @@
 #include "apps/commands.h"
 
+#include <utility>
+#include <vector>
+
 #include "apps/value_checks.h"
 
 namespace irslam::app {
 namespace {
 
+// Parses an enumeration from its names at the border: the option's value becomes the
+// enumerator, a wrong name gets "--estimator: expected one of none, ekf, fej, got \"kalman\"".
+template <typename Enum>
+CLI::Validator Names(std::vector<std::pair<std::string, Enum>> names) {
+  std::string list;
+  for (const auto& [name, value] : names) list += (list.empty() ? "" : ", ") + name;
+  return CLI::Validator(
+      [names, list](std::string& input) -> std::string {
+        for (const auto& [name, value] : names) {
+          if (input == name) {
+            input = std::to_string(static_cast<int>(value));
+            return "";
+          }
+        }
+        return "expected one of " + list + ", got \"" + input + "\"";
+      },
+      list);
+}
+
+// A run flag bound to a field of the run configuration: `field` gives the field of any
+// RunConfig, so the flag writes o.config and, when given, overrides a --config file's value.
+template <typename Field>
+CLI::Option* Bind(CLI::App* sub, RunOptions& o, const std::string& name, Field field,
+                  const std::string& help) {
+  CLI::Option* option = sub->add_option(name, field(o.config), help);
+  o.bindings.push_back({option, [field](RunConfig& to, const RunConfig& from) {
+                          field(to) = field(const_cast<RunConfig&>(from));
+                        }});
+  return option;
+}
+
+template <typename Field>
+CLI::Option* BindFlag(CLI::App* sub, RunOptions& o, const std::string& name, Field field,
+                      const std::string& help) {
+  CLI::Option* option = sub->add_flag(name, field(o.config), help);
+  o.bindings.push_back({option, [field](RunConfig& to, const RunConfig& from) {
+                          field(to) = field(const_cast<RunConfig&>(from));
+                        }});
+  return option;
+}
+
 void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
-  sub->add_option("WORLD", o.world_path, "World file (worlds/*.json)")->required();
-  sub->add_option("--seed", o.seed, "Run seed: every random stream derives from it")
-      ->transform(SeedNumber())->capture_default_str();
-  sub->add_option("--duration", o.duration_s, "Simulated seconds")
+  sub->add_option("WORLD", o.world_path, "World file (worlds/*.json); with --config: the config's world");
+  sub->add_option("--config", o.config_path,
+                  "Start from a run's config.json (reproduces it); flags given and --set override it")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--set", o.settings,
+                  "KEY=VALUE for any config.json key, dotted: --set estimator.scenario.max_branches=16");
+  Bind(sub, o, "--seed", [](RunConfig& c) -> std::uint64_t& { return c.seed; },
+       "Run seed: every random stream derives from it")->transform(SeedNumber())->capture_default_str();
+  Bind(sub, o, "--duration", [](RunConfig& c) -> double& { return c.duration_s; }, "Simulated seconds")
       ->check(NumberIn(kDurationBounds))->capture_default_str();
-  sub->add_option("--physics-rate", o.physics_rate_hz, "Physics steps per second")
-      ->check(NumberIn(kPhysicsRateBounds))->capture_default_str();
-  sub->add_option("--controller", o.controller, "wall-follow | bounce | script")
+  Bind(sub, o, "--physics-rate", [](RunConfig& c) -> double& { return c.physics_rate_hz; },
+       "Physics steps per second")->check(NumberIn(kPhysicsRateBounds))->capture_default_str();
+  Bind(sub, o, "--controller", [](RunConfig& c) -> std::string& { return c.controller.kind; },
+       "wall-follow | bounce | script")
       ->check(CLI::IsMember({"wall-follow", "bounce", "script"}))->capture_default_str();
   sub->add_option("--script", o.script_path,
                   "Script for --controller script: JSON list of {\"drive_m\"|\"turn_deg\"|\"wait_s\": value}");
-  sub->add_option("--follow-distance", o.follow_distance_m, "Wall-following distance (m)")
-      ->check(NumberIn(kFollowDistanceBounds))->capture_default_str();
-  sub->add_option("--speed", o.speed_m_s, "Cruise speed (m/s)")
+  Bind(sub, o, "--follow-distance", [](RunConfig& c) -> double& { return c.controller.follow_distance_m; },
+       "Wall-following distance (m)")->check(NumberIn(kFollowDistanceBounds))->capture_default_str();
+  Bind(sub, o, "--speed", [](RunConfig& c) -> double& { return c.controller.speed_m_s; }, "Cruise speed (m/s)")
       ->check(NumberIn(kSpeedBounds))->capture_default_str();
-  sub->add_option("--estimator", o.estimator, "none | ekf | fej")
-      ->check(CLI::IsMember({"none", "ekf", "fej"}))->capture_default_str();
-  sub->add_option("--association", o.association, "oracle | scenario")
-      ->check(CLI::IsMember({"oracle", "scenario"}))->capture_default_str();
-  sub->add_option("--wheel-tolerance", o.wheel_tolerance,
-                  "Relative sigma of each wheel's true radius, drawn per run (unknown to the estimator)")
+  // Typed at the border: the names map to the enumerations, the message lists the valid ones.
+  Bind(sub, o, "--estimator", [](RunConfig& c) -> EstimatorKind& { return c.estimator; },
+       "none | ekf | fej (default none)")
+      ->transform(Names<EstimatorKind>(
+          {{"none", EstimatorKind::kNone}, {"ekf", EstimatorKind::kEkf}, {"fej", EstimatorKind::kFej}}));
+  o.association_option =
+      Bind(sub, o, "--association", [](RunConfig& c) -> AssociationKind& { return c.association; },
+           "oracle | scenario (default oracle; needs --estimator ekf or fej)")
+          ->transform(Names<AssociationKind>(
+              {{"oracle", AssociationKind::kOracle}, {"scenario", AssociationKind::kScenario}}));
+  Bind(sub, o, "--wheel-tolerance", [](RunConfig& c) -> double& { return c.wheel_radius_tolerance_rel; },
+       "Relative sigma of each wheel's true radius, drawn per run (unknown to the estimator)")
       ->check(NumberIn(kWheelToleranceBounds))->capture_default_str();
-  sub->add_flag("--estimate-wheels", o.estimate_wheels,
-                "The estimator estimates each wheel's radius error (prior sigma: --wheel-tolerance)");
-  sub->add_flag("--model-spot", o.model_spot,
-                "The estimator models the IR spot (nearest of its fan of rays) instead of one ray");
+  BindFlag(sub, o, "--estimate-wheels", [](RunConfig& c) -> bool& { return c.estimate_wheels; },
+           "The estimator estimates each wheel's radius error (prior sigma: --wheel-tolerance)");
+  BindFlag(sub, o, "--model-spot", [](RunConfig& c) -> bool& { return c.model_spot; },
+           "The estimator models the IR spot (nearest of its fan of rays) instead of one ray");
   sub->add_option("--odometry-noise", o.odometry_noise,
                   "Estimator odometry noise a_u,b_u (sigma_u = a_u*|u| + b_u counts); default: calibrated")
       ->expected(2)->delimiter(',')
@@ -41,9 +97,11 @@ void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
   sub->add_flag("--overwrite", o.overwrite, "Replace outputs that already exist");
   sub->add_flag("-q,--quiet", o.quiet, "No progress bar and no summary line");
   if (!with_outputs) return;
-  sub->add_option("--png", o.png_path, "Write the final frame to this PNG");
+  sub->add_option("--png", o.png_path,
+                  "Write the final frame to this PNG (a bare file name goes into --out)");
   sub->add_option("--frames", o.frames_dir, "Write numbered PNG frames into this directory");
-  sub->add_option("--video", o.video_path, "Write a video (.mp4 H.264 or .gif) with ffmpeg");
+  sub->add_option("--video", o.video_path,
+                  "Write a video (.mp4 H.264 or .gif) with ffmpeg (a bare file name goes into --out)");
   sub->add_option("--fps", o.fps, "Video frames per second")
       ->check(NumberIn(kFpsBounds))->capture_default_str();
   sub->add_option("--speedup", o.speedup, "Simulated seconds per video second")
@@ -77,9 +135,9 @@ void RegisterCommands(CLI::App& cli, CommandSet& c) {
   render->callback([&c] { c.chosen = [&c] { return RenderCommand(c.render); }; });
 
   CLI::App* mc = cli.add_subcommand("mc", "Monte Carlo over seeds: ANEES with its 95 % chi-square band, metric spreads");
-  AddRunOptions(mc, c.mc.run, /*with_outputs=*/false);
   c.mc.run.out_dir = "out/mc";
-  c.mc.run.duration_s = 120.0;
+  c.mc.run.config.duration_s = 120.0;
+  AddRunOptions(mc, c.mc.run, /*with_outputs=*/false);
   mc->add_option("--runs", c.mc.runs, "Number of seeds (seed, seed+1, …)")
       ->transform(IntegerIn(kRunsBounds))->capture_default_str();
   CLI::Option* estimators = mc->add_option("--estimators", c.mc.estimators,
@@ -95,7 +153,6 @@ void RegisterCommands(CLI::App& cli, CommandSet& c) {
   mc->callback([&c, mc, estimators] {
     c.mc.estimator_given = mc->get_option("--estimator")->count() > 0;
     c.mc.estimators_given = estimators->count() > 0;
-    c.mc.association_given = mc->get_option("--association")->count() > 0;
     c.chosen = [&c] { return McCommand(c.mc); };
   });
 

@@ -8,27 +8,32 @@
 #include <string>
 #include <vector>
 
+#include "apps/run_loop.h"
 #include "worlds/world.h"
 
 namespace irslam::app {
 
+// A run as the command line gives it. The flags bind to `config` directly, so RunConfig's
+// in-class defaults (and the engine's and estimator's definition structs they hold) are the
+// only defaults; --config FILE starts from a config.json instead, and the flags given on the
+// command line, then --set, override it.
 struct RunOptions {
-  std::string world_path;
-  std::uint64_t seed{1};
-  double duration_s{600.0};
-  double physics_rate_hz{200.0};
-  std::string controller{"wall-follow"};
-  std::string script_path;
-  double follow_distance_m{0.25};
-  double speed_m_s{0.2};
-  std::string estimator{"none"};
-  std::string association{"oracle"};
-  double wheel_tolerance{0.001};
-  bool model_spot{false};
-  bool estimate_wheels{false};
-  std::vector<double> odometry_noise;  // {a_u, b_u}; empty ⇒ the calibrated constants
+  std::string world_path;             // WORLD; optional with --config (its world is used)
+  std::string config_path;            // --config: a config.json written by a run
+  std::vector<std::string> settings;  // --set KEY=VALUE, config.json's keys dotted
+  std::string script_path;            // --script for --controller script
+  std::vector<double> odometry_noise;  // --odometry-noise a_u,b_u; empty ⇒ calibrated
+  RunConfig config;
+  // Each run flag with the copy of its value, so that flags given override --config.
+  struct Binding {
+    const CLI::Option* option;
+    std::function<void(RunConfig& to, const RunConfig& from)> copy;
+  };
+  std::vector<Binding> bindings;
+  const CLI::Option* association_option{nullptr};
+  // Outputs: they change no result and are not part of config.json.
   std::string out_dir{"out/run"};
-  std::string png_path;
+  std::string png_path;  // a bare file name goes into out_dir; a path with a directory as given
   std::string frames_dir;
   std::string video_path;
   double fps{30.0};
@@ -37,6 +42,13 @@ struct RunOptions {
   int height{720};
   bool overwrite{false};
   bool quiet{false};
+};
+
+// The configuration a run's options resolve to, and the world it runs in.
+struct ResolvedRun {
+  RunConfig config;
+  std::string world_path;
+  std::string expected_world_sha256;  // from --config: the world must be the one it ran in
 };
 
 struct ValidateOptions {
@@ -61,7 +73,7 @@ struct McOptions {
   bool keep_runs{false};  // every run's own outputs under DIR/runs/<estimator>/seed_<N>/
   bool plots{true};
   // Which of the options the user gave (set by the parser): mc refuses contradictions.
-  bool estimator_given{false}, estimators_given{false}, association_given{false};
+  bool estimator_given{false}, estimators_given{false};
 };
 
 struct McMergeOptions {
@@ -102,9 +114,13 @@ struct CalibrateOptions {
 
 int RunCommand(const RunOptions& options);
 int CalibrateOdometryCommand(const CalibrateOptions& options);
-// The run configuration a set of run options describes (reads --script).
-struct RunConfig;
-RunConfig MakeRunConfig(const RunOptions& options);
+// The run configuration a set of run options describes: --config, the flags given, --script,
+// --set. Throws UsageError for a bad file or a combination that cannot run (scenario
+// association without an estimator, a script without --controller script).
+ResolvedRun ResolveRun(const RunOptions& options);
+// Loads the run's world; with --config, checks it is the world the configuration ran in
+// (same SHA-256). Throws WorldError or UsageError.
+worlds::World LoadResolvedWorld(const ResolvedRun& run);
 // Throws UsageError naming the world file when its robot cannot run with `config`: the
 // encoder rate must divide the physics rate, and the wall follower needs two IR sensors.
 void CheckRunnable(const worlds::World& world, const RunConfig& config);

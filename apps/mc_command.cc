@@ -17,6 +17,8 @@
 #include "apps/monte_carlo.h"
 #include "apps/output_guard.h"
 #include "apps/progress_bar.h"
+#include "apps/run_config_io.h"
+#include "apps/version.h"
 #include "apps/run_outputs.h"
 #include "apps/tum_trajectory.h"
 #include "worlds/true_map.h"
@@ -30,19 +32,19 @@ using nlohmann::ordered_json;
 
 // The estimators to compare: --estimators, or --estimator as a list of one. Both at once,
 // repeats, and scenario association with no estimator that associates are refused.
-std::vector<std::string> ResolveEstimators(const McOptions& o) {
+std::vector<std::string> ResolveEstimators(const McOptions& o, const RunConfig& base) {
   if (o.estimator_given && o.estimators_given) {
-    throw UsageError("mc: give either --estimator " + o.run.estimator +
+    throw UsageError("mc: give either --estimator " + std::string(Name(o.run.config.estimator)) +
                      " or --estimators (a list), not both");
   }
   const std::vector<std::string> list =
-      o.estimator_given ? std::vector<std::string>{o.run.estimator} : o.estimators;
+      o.estimator_given ? std::vector<std::string>{std::string(Name(o.run.config.estimator))} : o.estimators;
   if (list.empty()) throw UsageError("mc: --estimators: expected at least one of none, ekf, fej");
   std::set<std::string> seen;
   for (const std::string& e : list) {
     if (!seen.insert(e).second) throw UsageError("mc: --estimators: " + e + " is listed twice");
   }
-  if (o.association_given && o.run.association == "scenario" && seen == std::set<std::string>{"none"}) {
+  if (base.association == AssociationKind::kScenario && seen == std::set<std::string>{"none"}) {
     throw UsageError("mc: --association scenario needs an estimator that associates (ekf or fej); "
                      "--estimators is only 'none' (dead reckoning)");
   }
@@ -65,28 +67,18 @@ std::pair<int, int> ParseShard(const std::string& text, int runs) {
   return {i, n};
 }
 
-// Every option of the sweep that changes a result, with its unit in the key, and the world's
-// path and SHA-256. Shards of one sweep must agree on all of it (but the path).
-std::string SweepConfigJson(const McOptions& o, const worlds::World& world) {
-  const RunOptions& r = o.run;
-  ordered_json j;
-  j["world"] = {{"path", r.world_path}, {"sha256", Sha256OfFile(r.world_path)}, {"name", world.name}};
-  j["duration_s"] = r.duration_s;
-  j["physics_rate_hz"] = r.physics_rate_hz;
-  ordered_json controller = {{"kind", r.controller},
-                             {"follow_distance_m", r.follow_distance_m},
-                             {"speed_m_s", r.speed_m_s}};
-  if (!r.script_path.empty()) {
-    controller["script"] = {{"path", r.script_path}, {"sha256", Sha256OfFile(r.script_path)}};
-  }
-  j["controller"] = controller;
-  j["association"] = r.association;
-  j["wheel_tolerance_rel"] = r.wheel_tolerance;
-  j["model_spot"] = r.model_spot;
-  j["estimate_wheels"] = r.estimate_wheels;
-  j["odometry_noise"] = r.odometry_noise.size() == 2
-                            ? ordered_json{{"a_u", r.odometry_noise[0]}, {"b_u", r.odometry_noise[1]}}
-                            : ordered_json("calibrated");
+// The sweep's configuration: config.json's keys but the seed (the sweep's first) and the
+// estimator (the sweep lists its estimators), with the world's path and SHA-256 and the
+// version. Shards of one sweep must agree on all of it but the path.
+std::string SweepConfigJson(const RunConfig& base, const std::string& world_path,
+                            const worlds::World& world) {
+  RunConfigFile file;
+  file.config = base;
+  file.world = {world_path, Sha256OfFile(world_path), world.name};
+  file.version = VersionLine();
+  ordered_json j = ordered_json::parse(RunConfigToJson(file));
+  j.erase("seed");
+  j["estimator"].erase("kind");
   return j.dump();
 }
 
@@ -107,22 +99,23 @@ void Report(const fs::path& dir, bool plots, const std::string& python, bool qui
 }  // namespace
 
 int McCommand(const McOptions& o) {
-  const worlds::World world = worlds::LoadWorld(o.run.world_path);
+  const ResolvedRun base = ResolveRun(o.run);
+  const worlds::World world = LoadResolvedWorld(base);
   const worlds::TrueMap true_map = worlds::ComputeTrueMap(world);
-  const std::vector<std::string> estimators = ResolveEstimators(o);
+  const std::vector<std::string> estimators = ResolveEstimators(o, base.config);
   const auto [shard_index, shard_count] = ParseShard(o.shard, o.runs);
   const bool whole = shard_count == 1;
 
   McShard shard;
   shard.sweep.world_name = world.name;
   shard.sweep.estimators = estimators;
-  shard.sweep.first_seed = o.run.seed;
+  shard.sweep.first_seed = base.config.seed;
   shard.sweep.runs = o.runs;
   shard.sweep.anees_skip_steps = AneesSkipSteps(world);
-  shard.sweep.config_json = SweepConfigJson(o, world);
+  shard.sweep.config_json = SweepConfigJson(base.config, base.world_path, world);
   shard.index = shard_index;
   shard.count = shard_count;
-  shard.seeds = ShardSeeds(o.run.seed, o.runs, shard_index, shard_count);
+  shard.seeds = ShardSeeds(base.config.seed, o.runs, shard_index, shard_count);
 
   std::vector<std::string> outputs = ShardOutputs(estimators);
   if (whole) outputs = Concat(outputs, ReportOutputs(estimators, o.plots));
@@ -134,9 +127,8 @@ int McCommand(const McOptions& o) {
   const auto wall_start = std::chrono::steady_clock::now();
   std::map<std::string, std::vector<McRow>> rows;
   for (const std::string& estimator : estimators) {
-    RunOptions run_options = o.run;
-    run_options.estimator = estimator;
-    const RunConfig config = MakeRunConfig(run_options);
+    RunConfig config = base.config;
+    config.estimator = ParseEstimatorKind(estimator);
     CheckRunnable(world, config);
     McEstimatorPart& part = shard.parts[estimator];
     std::map<std::uint64_t, McRow> by_seed;
@@ -152,6 +144,7 @@ int McCommand(const McOptions& o) {
         WriteTrajectoryCsv(run_dir / "trajectory.csv", result, world.robot.sensors.size());
         WriteMapJson(run_dir / "map.json", result, c);
         WriteTumTrajectories(run_dir, result);
+        WriteRunConfig(run_dir / "config.json", c, base.world_path, world);
       }
       McRow row = MakeRow(estimator, metrics);
       std::lock_guard<std::mutex> lock(mutex);

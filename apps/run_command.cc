@@ -18,6 +18,8 @@
 #include "apps/run_outputs.h"
 #include "apps/scene_builder.h"
 #include "apps/tum_trajectory.h"
+#include "apps/file_hash.h"
+#include "apps/run_config_io.h"
 #include "apps/value_checks.h"
 #include "render/frame_clock.h"
 #include "render/png.h"
@@ -116,31 +118,51 @@ int NearestSensor(const worlds::RobotDef& robot, double psi_rad) {
 
 }  // namespace
 
-RunConfig MakeRunConfig(const RunOptions& o) {
-  RunConfig config;
-  config.seed = o.seed;
-  config.duration_s = o.duration_s;
-  config.physics_rate_hz = o.physics_rate_hz;
-  config.controller.kind = o.controller;
-  config.controller.follow_distance_m = o.follow_distance_m;
-  config.controller.speed_m_s = o.speed_m_s;
-  if (o.controller == "script") {
-    if (o.script_path.empty()) throw UsageError("--controller script needs --script FILE");
-    config.controller.script = LoadScript(o.script_path);
-  } else if (!o.script_path.empty()) {
+ResolvedRun ResolveRun(const RunOptions& o) {
+  ResolvedRun run;
+  run.config = o.config;
+  run.world_path = o.world_path;
+  if (!o.config_path.empty()) {
+    std::ifstream in(o.config_path, std::ios::binary);
+    if (!in) throw UsageError(o.config_path + ": cannot open");
+    std::stringstream text;
+    text << in.rdbuf();
+    const RunConfigFile file = RunConfigFromJson(text.str(), o.config_path);
+    run.config = file.config;
+    for (const RunOptions::Binding& b : o.bindings) {
+      if (b.option->count() > 0) b.copy(run.config, o.config);  // a flag given wins
+    }
+    if (run.world_path.empty()) run.world_path = file.world.path;
+    run.expected_world_sha256 = file.world.sha256;
+  }
+  if (run.world_path.empty()) throw UsageError("run: give a WORLD file (or --config FILE)");
+  if (o.odometry_noise.size() == 2) {
+    slam::OdometryNoise noise;
+    noise.a_u = o.odometry_noise[0];
+    noise.b_u = o.odometry_noise[1];
+    run.config.odometry_noise = noise;
+  }
+  if (!o.script_path.empty()) run.config.controller.script = LoadScript(o.script_path);
+  for (const std::string& setting : o.settings) ApplySetting(run.config, setting);
+  if (run.config.controller.kind == "script" && run.config.controller.script.empty()) {
+    throw UsageError("--controller script needs --script FILE");
+  }
+  if (run.config.controller.kind != "script" && !o.script_path.empty()) {
     throw UsageError("--script is only used with --controller script");
   }
-  try {
-    config.estimator = ParseEstimatorKind(o.estimator);
-    config.association = ParseAssociationKind(o.association);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--") + e.what());
+  return run;
+}
+
+worlds::World LoadResolvedWorld(const ResolvedRun& run) {
+  worlds::World world = worlds::LoadWorld(run.world_path);
+  if (!run.expected_world_sha256.empty()) {
+    const std::string sha = Sha256OfFile(run.world_path);
+    if (sha != run.expected_world_sha256) {
+      throw UsageError(run.world_path + ": SHA-256 " + sha + " differs from the world the configuration " +
+                       "was run in (" + run.expected_world_sha256 + "): not the same world");
+    }
   }
-  config.wheel_radius_tolerance_rel = o.wheel_tolerance;
-  config.model_spot = o.model_spot;
-  config.estimate_wheels = o.estimate_wheels;
-  if (o.odometry_noise.size() == 2) config.odometry_noise = {o.odometry_noise[0], o.odometry_noise[1]};
-  return config;
+  return world;
 }
 
 void CheckRunnable(const worlds::World& world, const RunConfig& config) {
@@ -197,12 +219,25 @@ class InterruptGuard {
   struct sigaction previous_ {};
 };
 
+// --png final.png lands in --out; a path with a directory part is used as given.
+std::string InOutDir(const std::string& path, const std::string& out_dir) {
+  if (path.empty() || std::filesystem::path(path).has_parent_path()) return path;
+  return (std::filesystem::path(out_dir) / path).string();
+}
+
 }  // namespace
 
-int RunCommand(const RunOptions& o) {
-  const worlds::World world = worlds::LoadWorld(o.world_path);
+int RunCommand(const RunOptions& options) {
+  const ResolvedRun run = ResolveRun(options);
+  if (run.config.association == AssociationKind::kScenario && run.config.estimator == EstimatorKind::kNone) {
+    throw UsageError("run: --association scenario needs --estimator ekf or fej (dead reckoning associates nothing)");
+  }
+  RunOptions o = options;
+  o.png_path = InOutDir(options.png_path, options.out_dir);
+  o.video_path = InOutDir(options.video_path, options.out_dir);
+  const worlds::World world = LoadResolvedWorld(run);
   const worlds::TrueMap true_map = worlds::ComputeTrueMap(world);
-  const RunConfig config = MakeRunConfig(o);
+  const RunConfig& config = run.config;
   CheckRunnable(world, config);
 
   // Every output is checked before the run starts, so a bad path or a missing ffmpeg costs
@@ -215,11 +250,13 @@ int RunCommand(const RunOptions& o) {
   const DirectoryLock lock(dir);
   std::vector<std::string> outputs = kRunOutputs;
   outputs.insert(outputs.end(), kTumOutputs.begin(), kTumOutputs.end());
+  outputs.push_back("config.json");
   PrepareOutputDir(dir, outputs, o.overwrite);
   RemoveStaleTemporaries(dir);  // left by runs killed before (we hold the lock)
   OutputFile metrics_file(dir / "metrics.json");
   OutputFile trajectory_file(dir / "trajectory.csv");
   OutputFile map_file(dir / "map.json");
+  OutputFile config_file(dir / "config.json");
   std::unique_ptr<OutputFile> png_file;
   if (!o.png_path.empty()) {
     CheckWritableFile(o.png_path, o.overwrite);
@@ -320,12 +357,14 @@ int RunCommand(const RunOptions& o) {
   WriteMetrics(metrics_file, metrics);
   WriteTrajectoryCsv(trajectory_file, result, world.robot.sensors.size());
   WriteMapJson(map_file, result, config);
+  config_file.Write(RunConfigText(config, run.world_path, world));
   // Names are given when everything is written, metrics.json last: a directory whose
   // metrics.json is new holds a complete run. An older metrics.json goes first, so that a
   // kill between two renames never pairs old metrics with new files.
   if (o.overwrite) ::unlink((dir / "metrics.json").c_str());
   trajectory_file.Commit();
   map_file.Commit();
+  config_file.Commit();
   WriteTiming(dir / "timing.json", metrics);
   WriteTumTrajectories(dir, result);
   if (png_file) png_file->Commit();

@@ -84,11 +84,13 @@ slam::EstimatorDef MakeEstimatorDef(const worlds::World& world, const RunConfig&
   def.odometry = config.odometry_noise.value_or(
       config.estimate_wheels ? kCalibratedWhiteOdometryNoise : kCalibratedOdometryNoise);
   if (config.estimate_wheels) def.odometry.wheel_scale_sigma_rel = config.wheel_radius_tolerance_rel;
+  def.scenario = config.scenario;
+  def.wall_init = config.wall_init;
   return def;
 }
 
 RunResult Run(const worlds::World& world, const RunConfig& config, const StepObserver& observer,
-              const std::function<void(double)>& progress) {
+              const std::function<void(double)>& progress, const RunPlugins& plugins) {
   const auto wall_start = std::chrono::steady_clock::now();
   engine::SimulationDef sim_def;
   sim_def.physics_rate_hz = config.physics_rate_hz;
@@ -98,13 +100,18 @@ RunResult Run(const worlds::World& world, const RunConfig& config, const StepObs
   sim_def.wheel_radius_error_right = config.wheel_radius_tolerance_rel * wheel_radius.Gaussian();
   engine::Simulation sim(world, sim_def);
   std::unique_ptr<engine::Controller> controller =
-      engine::MakeController(config.controller, world.robot, config.seed);
+      plugins.controller ? plugins.controller(world.robot, config.seed)
+                         : engine::MakeController(config.controller, world.robot, config.seed);
+  if (!controller) throw std::invalid_argument("RunPlugins::controller returned no controller");
 
   // The simulation fills in the default sensors when the world names none.
   const slam::EstimatorDef est_def = MakeEstimatorDef(sim.world(), config);
   std::unique_ptr<slam::Estimator> dead_reckoning = slam::MakeDeadReckoning(est_def);
   std::unique_ptr<slam::Estimator> estimator;
-  if (config.estimator != EstimatorKind::kNone) {
+  if (plugins.estimator) {
+    estimator = plugins.estimator(est_def);
+    if (!estimator) throw std::invalid_argument("RunPlugins::estimator returned no estimator");
+  } else if (config.estimator != EstimatorKind::kNone) {
     if (config.association == AssociationKind::kOracle) {
       estimator = slam::MakeOracleEkf(est_def, MakeTopology(sim.true_map()));
     } else {
@@ -151,8 +158,9 @@ RunResult Run(const worlds::World& world, const RunConfig& config, const StepObs
         }
       }
       if (estimator) {
-        estimator->Update(frame.ranges,
-                          config.association == AssociationKind::kOracle ? &labels : nullptr);
+        // Ground-truth labels only for the built-in oracle association, never for a plug-in.
+        const bool oracle = !plugins.estimator && config.association == AssociationKind::kOracle;
+        estimator->Update(frame.ranges, oracle ? &labels : nullptr);
       }
     }
 
@@ -182,6 +190,8 @@ RunResult Run(const worlds::World& world, const RunConfig& config, const StepObs
     result.map = estimator->map();
     result.counters = estimator->counters();
     result.decisions = estimator->decisions();
+    result.estimator_name = std::string(estimator->name());
+    result.estimator_plugged = static_cast<bool>(plugins.estimator);
   }
   result.physics_steps = sim.physics_steps();
   result.distance_m = sim.distance_m();

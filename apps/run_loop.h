@@ -50,9 +50,11 @@ AssociationKind ParseAssociationKind(std::string_view name);
 
 // Everything that defines a run besides the world.
 struct RunConfig {
-  std::uint64_t seed{1};
+  // The seed and the physics rate default to the simulation's own (engine/simulation.h): one
+  // source of defaults for the library, the program and config.json.
+  std::uint64_t seed{engine::SimulationDef{}.seed};
   double duration_s{600.0};
-  double physics_rate_hz{200.0};
+  double physics_rate_hz{engine::SimulationDef{}.physics_rate_hz};
   // Manufacturing tolerance of the wheel radii: each run's robot has its own true radii
   // r·(1 + ε_L), r·(1 + ε_R) with ε ~ N(0, tolerance²) drawn from the run's "wheel_radius"
   // stream, unknown to the estimator (it uses the nominal r). 0.1 % is a consumer robot
@@ -80,6 +82,10 @@ struct RunConfig {
   engine::ControllerDef controller{};
   EstimatorKind estimator{EstimatorKind::kNone};
   AssociationKind association{AssociationKind::kOracle};
+  // Every threshold of scenario association (SPEC §5.5: "all configurable, all reported") and
+  // of delayed wall initialisation; defaults in their own headers.
+  slam::scenario::ScenarioOptions scenario{};
+  slam::WallInitOptions wall_init{};
 };
 
 // Upper triangle of a symmetric 3×3 covariance: xx, xy, xθ, yy, yθ, θθ.
@@ -129,12 +135,31 @@ struct RunResult {
   std::vector<std::vector<int>> scan_labels;
   // What the estimator decided each valid beam was (association estimators; else empty).
   std::vector<slam::BeamDecision> decisions;
+  // The estimator's name() ("fej", a plugged estimator's own) or "none" (dead reckoning).
+  std::string estimator_name{"none"};
+  bool estimator_plugged{false};  // a RunPlugins::estimator ran
+};
+
+// The loop's extension points: a user's controller or estimator in place of the built-in
+// ones, run with the same physics, metrics and pictures (examples/spiral_controller.cc,
+// examples/wall_snap_estimator.cc). Unset: the ones `config` names.
+struct RunPlugins {
+  // Built once per run from the robot's definition and the run's seed (for its own streams:
+  // RandomStream(seed, "my_controller")). It sees only the robot's sensors (SensorFrame).
+  std::function<std::unique_ptr<engine::Controller>(const worlds::RobotDef& robot, std::uint64_t seed)>
+      controller;
+  // Built once per run from the definition the built-in estimators get (the robot as the
+  // estimator knows it, the odometry noise, the start pose). It runs instead of
+  // config.estimator, never sees ground truth (null oracle labels), and its name() labels
+  // the metrics and pictures.
+  std::function<std::unique_ptr<slam::Estimator>(const slam::EstimatorDef& def)> estimator;
 };
 
 // Runs `config` in `world`. `progress` gets the completed fraction now and then.
 RunResult Run(const worlds::World& world, const RunConfig& config,
               const StepObserver& observer = {},
-              const std::function<void(double)>& progress = {});
+              const std::function<void(double)>& progress = {},
+              const RunPlugins& plugins = {});
 
 // The estimator definition the run uses: the robot's calibration as a real robot knows it
 // (wheel geometry, sensor mounts) and the calibrated odometry noise.

@@ -115,15 +115,18 @@ RunMetrics ComputeMetrics(const worlds::World& world, const worlds::TrueMap& tru
     est.push_back({s.time_s, s.truth, s.estimate, ToMatrix(s.estimate_cov)});
   }
   m.odometry = slam::EvaluateTrajectory(dr, kAneesSkip_s);
-  if (config.estimator != EstimatorKind::kNone) {
+  if (config.estimator != EstimatorKind::kNone || result.estimator_plugged) {
     m.slam = slam::EvaluateTrajectory(est, kAneesSkip_s);
-    m.estimator = Name(config.estimator);
-    m.association = Name(config.association);
+    m.estimator = result.estimator_plugged ? result.estimator_name : std::string(Name(config.estimator));
+    // A plugged estimator associates beams its own way.
+    m.association = result.estimator_plugged ? "own" : std::string(Name(config.association));
     m.hypotheses_max = result.hypotheses_max;
     m.map = slam::EvaluateMap(result.map,
                               MakeTrueMapRef(true_map, result.wall_seen, result.corner_seen));
     m.counters = result.counters;
-    if (config.association == AssociationKind::kScenario) m.confusion = ScoreDecisions(result, true_map);
+    if (!result.estimator_plugged && config.association == AssociationKind::kScenario) {
+      m.confusion = ScoreDecisions(result, true_map);
+    }
   }
   return m;
 }

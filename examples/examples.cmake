@@ -1,4 +1,4 @@
-foreach(example drive_square map_l_room)
+foreach(example drive_square map_l_room spiral_controller wall_snap_estimator)
   add_executable(${example} ${CMAKE_CURRENT_LIST_DIR}/${example}.cc)
   target_link_libraries(${example} PRIVATE irslam::app)
   target_compile_definitions(${example} PRIVATE IRSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -21,3 +21,5 @@ rm -rf "$tmp"
 echo "docs/: $(ls docs/worlds | wc -l) world previews, docs/run_l_room.png, docs/run_two_rooms.png, docs/mc_*.png"
 "$build/examples/drive_square" docs/example_drive_square.png >/dev/null
 "$build/examples/map_l_room" docs/example_map_l_room.png >/dev/null
+"$build/examples/spiral_controller" docs/example_spiral_controller.png >/dev/null
+"$build/examples/wall_snap_estimator" docs/example_wall_snap_estimator.png >/dev/null

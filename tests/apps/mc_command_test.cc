@@ -147,6 +147,14 @@ TEST(McCommandTest, FiftyRunsWriteRowsNeesAndPlotsAndTheNeesIsTheKeptRunsOwn) {
     EXPECT_NEAR(upper, 3.72, 0.005);
   }
 
+  // A kept run's config.json reproduces that run, byte for byte.
+  const fs::path again = FreshDir("mc50_again");
+  ASSERT_EQ(Irslam("run --config " + (out / "runs" / "ekf" / "seed_317" / "config.json").string() +
+                   " -q --out " + again.string()).status, 0);
+  EXPECT_TRUE(Slurp(again / "trajectory.csv") == Slurp(out / "runs" / "ekf" / "seed_317" / "trajectory.csv"));
+  EXPECT_TRUE(Slurp(again / "map.json") == Slurp(out / "runs" / "ekf" / "seed_317" / "map.json"));
+  fs::remove_all(again);
+
   const std::string summary = Slurp(out / "summary.json");
   EXPECT_NE(summary.find("\"anees_pose_mean\""), std::string::npos);
   EXPECT_NE(summary.find("\"slam.ate_rmse_m\""), std::string::npos);

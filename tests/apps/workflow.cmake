@@ -6,6 +6,7 @@ irslam_test(NAME apps_workflow_test
           ${CMAKE_CURRENT_LIST_DIR}/mc_command_test.cc
           ${CMAKE_CURRENT_LIST_DIR}/cli_hints_test.cc
           ${CMAKE_CURRENT_LIST_DIR}/reproducibility_test.cc
+          ${CMAKE_CURRENT_LIST_DIR}/run_config_io_test.cc
   LIBS irslam::app)
 target_include_directories(apps_workflow_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(apps_workflow_test PRIVATE IRSLAM_EXE="$<TARGET_FILE:irslam>")
@@ -15,3 +16,4 @@ add_dependencies(apps_workflow_test irslam)
 # `cmake --install` output and runs.
 add_test(NAME InstallPackageTest.OutOfTreeExampleBuildsAgainstTheInstalledPackage
   COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/install_package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+target_link_libraries(apps_workflow_test PRIVATE nlohmann_json::nlohmann_json)
