@@ -8,7 +8,7 @@
 // valid, the two hit points p₁, p₂ (robot frame) give the wall's direction α = atan2(p₂ − p₁);
 // in the world it is θ + α, and a Manhattan wall lies at a multiple of 90°, so
 //   z = θ + δ,  δ = wrap(round((θ + α)/(π/2))·π/2 − (θ + α))
-// is a measurement of the heading with σ_z ≈ √2·σ_r / |p₂ − p₁| (σ_r = noise_rel · range), used
+// is a measurement of the heading with σ_z ≈ √2·σ_r / |p₂ − p₁| (σ_r: slam/range_noise.h), used
 // as a scalar Kalman update with H = [0 0 1] when δ²/(P_θθ + σ_z²) passes χ²₁(0.99) = 6.63
 // (at a corner the beams see two walls and α is off by ~45°: gated out).
 #include <cmath>
@@ -25,6 +25,7 @@
 #include "slam/estimator.h"
 #include "slam/estimator_def.h"
 #include "slam/motion_model.h"
+#include "slam/range_noise.h"
 #include "worlds/true_map.h"
 #include "worlds/world_loader.h"
 
@@ -53,7 +54,7 @@ class WallSnapEstimator : public slam::Estimator {
     for (int i = 0; i < 2; ++i) {
       const slam::SensorModel& s = def_.robot.sensors[static_cast<std::size_t>(i)];
       p[i] = s.robot_from_sensor * Vec2{scan[i].range_m, 0.0};  // hit point, robot frame
-      sigma_r = std::max(sigma_r, s.noise_rel * scan[i].range_m);
+      sigma_r = std::max(sigma_r, slam::RangeSigma(s, scan[i].range_m));
     }
     const Vec2 d = p[1] - p[0];
     const double length = std::hypot(d.x, d.y);
