@@ -23,6 +23,7 @@
 #include "apps/value_checks.h"
 #include "render/frame_clock.h"
 #include "render/png.h"
+#include "render/png_writer_pool.h"
 #include "render/render_error.h"
 #include "render/renderer.h"
 #include "render/video_writer.h"
@@ -308,18 +309,22 @@ int RunCommand(const RunOptions& options) {
     video = std::make_unique<render::VideoWriter>(vo);
   }
 
+  // Frames are drawn on this thread; the video writer converts and pipes them to ffmpeg and
+  // the PNG pool encodes them on threads of their own, so drawing, encoding and the
+  // simulation overlap on the machine's cores.
+  std::unique_ptr<render::PngWriterPool> pngs;
+  if (!o.frames_dir.empty()) pngs = std::make_unique<render::PngWriterPool>();
   StepObserver observer;
   render::FrameClock clock(o.fps, o.speedup);
-  render::Image image;
   std::int64_t frame_index = 0;
-  if (!o.frames_dir.empty() || video) {
+  if (pngs || video) {
     observer = [&](const StepView& view) {
       if (!clock.Due(view.sim.time_s())) return;
-      renderer->Render(scenes->Build(view, o.speedup), &image);
-      if (!o.frames_dir.empty()) {
+      const render::Image& image = renderer->Draw(scenes->Build(view, o.speedup));
+      if (pngs) {
         char name[32];
         std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(frame_index));
-        render::WritePng(image, (std::filesystem::path(o.frames_dir) / name).string());
+        pngs->Write(image, (std::filesystem::path(o.frames_dir) / name).string());
       }
       if (video) video->AddFrame(image);
       ++frame_index;
@@ -347,6 +352,7 @@ int RunCommand(const RunOptions& options) {
   }
   bar.Finish();
   if (video) video->Close();
+  if (pngs) pngs->Finish();
   if (png_file) {
     const std::vector<unsigned char> png =
         render::EncodePng(renderer->Render(scenes->BuildFinal(result)));

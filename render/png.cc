@@ -1,6 +1,7 @@
 #include "render/png.h"
 
 #include <cstdio>
+#include <mutex>
 #include <string>
 
 #include "render/render_error.h"
@@ -41,8 +42,10 @@ void AppendBytes(void* context, void* data, int size) {
 std::vector<unsigned char> EncodePng(const Image& image) {
   CheckImage(image, "png");
   // Filter type 0 ("none") for every row instead of stb's per-row trial of all five filters:
-  // about twice as fast on rendered frames (large flat areas), files about 5 % larger.
-  stbi_write_force_png_filter = 0;
+  // about twice as fast on rendered frames (large flat areas), files about 5 % larger. (A
+  // global of stb's: set once, so encoders on several threads do not race on it.)
+  static std::once_flag filter_set;
+  std::call_once(filter_set, [] { stbi_write_force_png_filter = 0; });
   std::vector<unsigned char> out;
   if (!stbi_write_png_to_func(&AppendBytes, &out, image.width, image.height, 3,
                               image.rgb.data(), image.width * 3)) {

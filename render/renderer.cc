@@ -6,8 +6,14 @@
 #include <algorithm>
 #include <cstdint>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -20,8 +26,11 @@ namespace irslam::render {
 namespace {
 
 // osmesa.h pulls in GL/gl.h, which defines GL_VERSION_1_1 and so hides glcorearb.h's
-// OpenGL 1.1 pointer typedefs; the one 1.1 function used is typed here.
+// OpenGL 1.1 pointer typedefs; the 1.1 functions used are typed here.
 using PfnDrawArrays = void(APIENTRYP)(GLenum mode, GLint first, GLsizei count);
+using PfnGenTextures = void(APIENTRYP)(GLsizei n, GLuint* textures);
+using PfnDeleteTextures = void(APIENTRYP)(GLsizei n, const GLuint* textures);
+using PfnBindTexture = void(APIENTRYP)(GLenum target, GLuint texture);
 
 // The OpenGL functions the renderer uses, resolved through OSMesaGetProcAddress (a core
 // context exports no symbols to link against).
@@ -70,6 +79,13 @@ using PfnDrawArrays = void(APIENTRYP)(GLenum mode, GLint first, GLsizei count);
   X(PFNGLUSEPROGRAMPROC, UseProgram)                                        \
   X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                        \
   X(PFNGLUNIFORM2FPROC, Uniform2f)                                          \
+  X(PFNGLUNIFORM1IPROC, Uniform1i)                                          \
+  X(PfnGenTextures, GenTextures)                                             \
+  X(PfnDeleteTextures, DeleteTextures)                                      \
+  X(PfnBindTexture, BindTexture)                                             \
+  X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                                  \
+  X(PFNGLTEXSTORAGE2DMULTISAMPLEPROC, TexStorage2DMultisample)              \
+  X(PFNGLFRAMEBUFFERTEXTURE2DPROC, FramebufferTexture2D)                    \
   X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                              \
   X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)                        \
   X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                              \
@@ -77,6 +93,7 @@ using PfnDrawArrays = void(APIENTRYP)(GLenum mode, GLint first, GLsizei count);
   X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                                  \
   X(PFNGLBINDBUFFERPROC, BindBuffer)                                        \
   X(PFNGLBUFFERDATAPROC, BufferData)                                        \
+  X(PFNGLBUFFERSUBDATAPROC, BufferSubData)                                  \
   X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                      \
   X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)              \
   X(PfnDrawArrays, DrawArrays)
@@ -115,6 +132,21 @@ out vec4 frag_color;
 void main() { frag_color = v_color; }
 )";
 
+// The multisample resolve, as Mesa's blitter does it for glBlitFramebuffer (u_simple_shaders.c,
+// util_make_fs_msaa_resolve): the samples fetched in order, summed in float from zero and
+// scaled by 1/N, stored without blending. One draw call resolves any set of rectangles,
+// where the blit resolves one rectangle per call. %d: the sample count.
+constexpr const char* kResolveShader = R"(#version 450 core
+uniform sampler2DMS samples;
+out vec4 frag_color;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  vec4 sum = vec4(0.0);
+  for (int i = 0; i < %d; ++i) sum += texelFetch(samples, p, i);
+  frag_color = sum * (1.0 / float(%d));
+}
+)";
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -124,18 +156,59 @@ struct Renderer::Impl {
   Gl gl;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth_stencil = 0;
   GLuint resolve_fbo = 0, resolve_color = 0;
-  GLuint background_fbo = 0, background_color = 0;  // the last background, multisampled
-  GLuint program = 0, vao = 0, vbo = 0;
+  // A vertex array with its own buffer: `lists` for the draw lists, `rects` for the tile
+  // rectangles of the mark and the resolve.
+  struct VertexStream {
+    GLuint vao = 0, vbo = 0;
+    std::size_t capacity_bytes = 0;
+  };
+  VertexStream lists, rects;
+  GLint frame_mark = 0;  // stencil mark of the last masked frame (MarkRects)
+  GLuint program = 0;
   GLint size_uniform = -1;
+  GLuint resolve_program = 0;  // msaa_color (a multisample texture) → resolve_fbo
+  GLint resolve_size_uniform = -1;
   bool stencil_clean = false;  // all stencil samples are zero
   std::string renderer_name;
   DrawList background, foreground;
-  DrawList cached_background;     // what background_fbo holds
-  bool background_valid = false;
-  // resolve_fbo holds the resolve of msaa_fbo everywhere, and msaa_fbo differs from the
-  // background only in the tiles of last_foreground.
+  // The backgrounds of recent frames, multisampled, the least recently used replaced first.
+  // A run's frames alternate between a few (the legend lists the beams only while a scan is
+  // shown), so one cached background would be redrawn in most frames.
+  struct CachedBackground {
+    DrawList list;                 // what it was drawn from
+    GLuint fbo = 0, color = 0;     // created on first use
+    std::uint64_t last_used = 0;
+    bool valid = false;
+  };
+  std::vector<CachedBackground> backgrounds;
+  std::uint64_t use_count = 0;
+  // One triangle of a foreground as a tile sees it: what it is (a triangle, a stencil fan, a
+  // stencil cover), its clip and its vertices. A tile's samples are a function of the
+  // background and of the sequence of triangles that can touch it, nothing else (the
+  // stencil's fill bit is zero before every frame).
+  struct TriangleRef {
+    std::uint32_t vertex;  // first of its three vertices
+    std::uint32_t batch;
+    std::uint8_t role;     // 0 triangle, 1 stencil fan, 2 stencil cover
+  };
+  // Per tile, the foreground's triangles that can touch it, in drawing order.
+  struct TileLists {
+    std::vector<std::uint32_t> offsets;  // tile t: refs[offsets[t], offsets[t + 1])
+    std::vector<TriangleRef> refs;
+  };
+  // When in_sync: msaa_fbo holds backgrounds[current_background] with last_foreground_list
+  // drawn on it, resolve_fbo its resolve, and `frame` resolve_fbo's pixels.
   bool in_sync = false;
-  std::vector<std::uint8_t> last_foreground;  // tile mask
+  int current_background = -1;
+  DrawList last_foreground_list;
+  TileLists last_tiles, tiles;
+  std::vector<std::pair<std::uint32_t, TriangleRef>> tile_pairs;  // scratch
+  std::vector<Vertex> rect_vertices;                              // scratch
+  std::vector<std::uint8_t> needed;                               // scratch, per triangle
+  std::vector<Vertex> part_vertices;                              // scratch
+  std::vector<DrawBatch> part_batches;                            // scratch
+  Image frame;
+  RenderStats stats;
 
   void MakeCurrent() {
     if (!OSMesaMakeCurrent(context, dummy_buffer.data(), GL_UNSIGNED_BYTE, 1, 1)) {
@@ -155,6 +228,26 @@ struct Renderer::Impl {
       throw RenderError(std::string("render: shader does not compile: ") + log);
     }
     return s;
+  }
+
+  GLuint Link(const char* vertex_source, const char* fragment_source) {
+    const GLuint vs = Compile(GL_VERTEX_SHADER, vertex_source);
+    const GLuint fs = Compile(GL_FRAGMENT_SHADER, fragment_source);
+    const GLuint p = gl.CreateProgram();
+    gl.AttachShader(p, vs);
+    gl.AttachShader(p, fs);
+    gl.LinkProgram(p);
+    gl.DeleteShader(vs);
+    gl.DeleteShader(fs);
+    GLint ok = 0;
+    gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
+    if (!ok) {
+      char log[2048] = {};
+      gl.GetProgramInfoLog(p, sizeof log, nullptr, log);
+      gl.DeleteProgram(p);
+      throw RenderError(std::string("render: shader program does not link: ") + log);
+    }
+    return p;
   }
 
   void Create() {
@@ -190,33 +283,29 @@ struct Renderer::Impl {
                         ", expected 1.." + std::to_string(max_samples));
     }
 
-    gl.GenRenderbuffers(1, &msaa_color);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, msaa_color);
-    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, options.msaa_samples, GL_RGBA8, w, h);
+    gl.GenTextures(1, &msaa_color);
+    gl.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, msaa_color);
+    gl.TexStorage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, options.msaa_samples, GL_RGBA8, w, h,
+                               GL_TRUE);
+    gl.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, 0);
     gl.GenRenderbuffers(1, &msaa_depth_stencil);
     gl.BindRenderbuffer(GL_RENDERBUFFER, msaa_depth_stencil);
     gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, options.msaa_samples,
                                       GL_DEPTH24_STENCIL8, w, h);
     gl.GenFramebuffers(1, &msaa_fbo);
     gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color);
+    gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D_MULTISAMPLE,
+                            msaa_color, 0);
     gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
                                msaa_depth_stencil);
     if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       throw RenderError("render: multisampled framebuffer incomplete");
     }
-    if (options.reuse_background) {
-      gl.GenRenderbuffers(1, &background_color);
-      gl.BindRenderbuffer(GL_RENDERBUFFER, background_color);
-      gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, options.msaa_samples, GL_RGBA8, w, h);
-      gl.GenFramebuffers(1, &background_fbo);
-      gl.BindFramebuffer(GL_FRAMEBUFFER, background_fbo);
-      gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
-                                 background_color);
-      if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-        throw RenderError("render: background framebuffer incomplete");
-      }
+    if (options.background_cache < 1) {
+      throw RenderError("render: background_cache = " + std::to_string(options.background_cache) +
+                        ", expected at least 1");
     }
+    if (options.reuse_background) backgrounds.resize(static_cast<std::size_t>(options.background_cache));
     gl.GenRenderbuffers(1, &resolve_color);
     gl.BindRenderbuffer(GL_RENDERBUFFER, resolve_color);
     gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
@@ -228,47 +317,48 @@ struct Renderer::Impl {
       throw RenderError("render: resolve framebuffer incomplete");
     }
 
-    const GLuint vs = Compile(GL_VERTEX_SHADER, kVertexShader);
-    const GLuint fs = Compile(GL_FRAGMENT_SHADER, kFragmentShader);
-    program = gl.CreateProgram();
-    gl.AttachShader(program, vs);
-    gl.AttachShader(program, fs);
-    gl.LinkProgram(program);
-    gl.DeleteShader(vs);
-    gl.DeleteShader(fs);
-    GLint ok = 0;
-    gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
-    if (!ok) {
-      char log[2048] = {};
-      gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
-      throw RenderError(std::string("render: shader program does not link: ") + log);
-    }
+    program = Link(kVertexShader, kFragmentShader);
     size_uniform = gl.GetUniformLocation(program, "size_px");
+    char resolve_source[1024];
+    std::snprintf(resolve_source, sizeof resolve_source, kResolveShader, options.msaa_samples,
+                  options.msaa_samples);
+    resolve_program = Link(kVertexShader, resolve_source);
+    resolve_size_uniform = gl.GetUniformLocation(resolve_program, "size_px");
+    gl.UseProgram(resolve_program);
+    gl.Uniform1i(gl.GetUniformLocation(resolve_program, "samples"), 0);
+    gl.UseProgram(0);
 
-    gl.GenVertexArrays(1, &vao);
-    gl.BindVertexArray(vao);
-    gl.GenBuffers(1, &vbo);
-    gl.BindBuffer(GL_ARRAY_BUFFER, vbo);
-    static_assert(sizeof(Vertex) == 12);
-    gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(Vertex), nullptr);
-    gl.VertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Vertex),
-                           reinterpret_cast<const void*>(2 * sizeof(float)));
-    gl.EnableVertexAttribArray(0);
-    gl.EnableVertexAttribArray(1);
+    for (VertexStream* stream : {&lists, &rects}) {
+      gl.GenVertexArrays(1, &stream->vao);
+      gl.BindVertexArray(stream->vao);
+      gl.GenBuffers(1, &stream->vbo);
+      gl.BindBuffer(GL_ARRAY_BUFFER, stream->vbo);
+      static_assert(sizeof(Vertex) == 12);
+      gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(Vertex), nullptr);
+      gl.VertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Vertex),
+                             reinterpret_cast<const void*>(2 * sizeof(float)));
+      gl.EnableVertexAttribArray(0);
+      gl.EnableVertexAttribArray(1);
+    }
   }
 
   void Destroy() {
     if (context == nullptr) return;
     if (OSMesaMakeCurrent(context, dummy_buffer.data(), GL_UNSIGNED_BYTE, 1, 1) &&
         gl.DeleteBuffers != nullptr) {
-      gl.DeleteBuffers(1, &vbo);
-      gl.DeleteVertexArrays(1, &vao);
+      for (VertexStream* stream : {&lists, &rects}) {
+        gl.DeleteBuffers(1, &stream->vbo);
+        gl.DeleteVertexArrays(1, &stream->vao);
+      }
       gl.DeleteProgram(program);
+      gl.DeleteProgram(resolve_program);
       gl.DeleteFramebuffers(1, &msaa_fbo);
       gl.DeleteFramebuffers(1, &resolve_fbo);
-      gl.DeleteFramebuffers(1, &background_fbo);
-      gl.DeleteRenderbuffers(1, &background_color);
-      gl.DeleteRenderbuffers(1, &msaa_color);
+      for (CachedBackground& b : backgrounds) {
+        gl.DeleteFramebuffers(1, &b.fbo);
+        gl.DeleteRenderbuffers(1, &b.color);
+      }
+      gl.DeleteTextures(1, &msaa_color);
       gl.DeleteRenderbuffers(1, &msaa_depth_stencil);
       gl.DeleteRenderbuffers(1, &resolve_color);
     }
@@ -276,14 +366,31 @@ struct Renderer::Impl {
     context = nullptr;
   }
 
+  // Uploads vertices into a stream's buffer, grown geometrically and otherwise rewritten in
+  // place (a buffer allocated per upload costs page faults in every frame), and binds it.
+  void Upload(VertexStream* stream, const Vertex* v, std::size_t n) {
+    gl.BindVertexArray(stream->vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, stream->vbo);
+    const std::size_t bytes = n * sizeof(Vertex);
+    if (bytes > stream->capacity_bytes) {
+      stream->capacity_bytes = std::max(bytes, 2 * stream->capacity_bytes);
+      gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(stream->capacity_bytes), nullptr,
+                    GL_DYNAMIC_DRAW);
+    }
+    gl.BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), v);
+  }
+
   // Draws a list into the bound framebuffer; leaves the scissor and stencil tests off.
-  void Submit(const DrawList& list) {
-    const std::vector<Vertex>& v = list.vertices();
+  // `masked`: only where the stencil holds this frame's mark (MarkTiles).
+  void Submit(const DrawList& list, bool masked = false) {
+    Submit(list.vertices(), list.batches(), masked);
+  }
+  void Submit(const std::vector<Vertex>& v, const std::vector<DrawBatch>& batches, bool masked) {
     if (v.empty()) return;
-    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(Vertex)), v.data(),
-                  GL_STREAM_DRAW);
+    Upload(&lists, v.data(), v.size());
+    const GLint mark = frame_mark << 1;
     bool scissor = false;
-    for (const DrawBatch& b : list.batches()) {
+    for (const DrawBatch& b : batches) {
       if (b.clipped != scissor) {
         (b.clipped ? gl.Enable : gl.Disable)(GL_SCISSOR_TEST);
         scissor = b.clipped;
@@ -291,24 +398,101 @@ struct Renderer::Impl {
       // Pixel rows map to GL window rows one to one (row 0 at the bottom, see the shader).
       if (b.clipped) gl.Scissor(b.clip.x0, b.clip.y0, b.clip.x1 - b.clip.x0, b.clip.y1 - b.clip.y0);
       if (b.kind == DrawBatch::Kind::kTriangles) {
+        if (masked) {
+          gl.Enable(GL_STENCIL_TEST);
+          gl.StencilMask(0x00);
+          gl.StencilFunc(GL_EQUAL, mark, kMarkBits);
+          gl.StencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+        }
         gl.DrawArrays(GL_TRIANGLES, b.first, b.count);
+        if (masked) gl.Disable(GL_STENCIL_TEST);
         continue;
       }
       // Even-odd fill: every fan toggles bit 0 (GL_INVERT); the cover paints where it is
-      // set and clears it again (GL_ZERO) for the next polygon.
+      // set and clears it again (GL_ZERO) for the next polygon. Masked, both passes also
+      // require the frame's mark; they write bit 0 only.
       gl.Enable(GL_STENCIL_TEST);
       gl.StencilMask(0x01);
       gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-      gl.StencilFunc(GL_ALWAYS, 0, 0x01);
+      if (masked) {
+        gl.StencilFunc(GL_EQUAL, mark, kMarkBits);
+      } else {
+        gl.StencilFunc(GL_ALWAYS, 0, 0x01);
+      }
       gl.StencilOp(GL_KEEP, GL_KEEP, GL_INVERT);
       gl.DrawArrays(GL_TRIANGLES, b.first, b.count);
       gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-      gl.StencilFunc(GL_EQUAL, 1, 0x01);
+      if (masked) {
+        gl.StencilFunc(GL_EQUAL, mark | 1, 0xFF);
+      } else {
+        gl.StencilFunc(GL_EQUAL, 1, 0x01);
+      }
       gl.StencilOp(GL_ZERO, GL_ZERO, GL_ZERO);
       gl.DrawArrays(GL_TRIANGLES, b.cover_first, b.cover_count);
       gl.Disable(GL_STENCIL_TEST);
     }
     if (scissor) gl.Disable(GL_SCISSOR_TEST);
+  }
+
+  // Two triangles per rectangle covering the marked tiles (everything: null), uploaded to
+  // the rects stream. The rectangles' edges lie on pixel edges, so they cover exactly the
+  // tiles' samples.
+  void UploadTileRects(const std::vector<std::uint8_t>* mask) {
+    rect_vertices.clear();
+    auto add = [&](const ClipRect& r) {
+      const float x0 = static_cast<float>(r.x0), x1 = static_cast<float>(r.x1);
+      const float y0 = static_cast<float>(r.y0), y1 = static_cast<float>(r.y1);
+      for (const auto& [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y0}, {x1, y1}, {x0, y1}}) {
+        rect_vertices.push_back({x, y, Rgba{}});
+      }
+    };
+    if (mask) {
+      ForEachRun(*mask, add);
+    } else {
+      add({0, 0, options.width_px, options.height_px});
+    }
+    if (!rect_vertices.empty()) Upload(&rects, rect_vertices.data(), rect_vertices.size());
+  }
+
+  // Resolves msaa_color into resolve_fbo in the rectangles last uploaded, one draw.
+  void ResolveRects() {
+    if (rect_vertices.empty()) return;
+    gl.BindVertexArray(rects.vao);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
+    gl.Disable(GL_BLEND);
+    gl.UseProgram(resolve_program);
+    gl.Uniform2f(resolve_size_uniform, static_cast<float>(options.width_px),
+                 static_cast<float>(options.height_px));
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, msaa_color);
+    gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(rect_vertices.size()));
+    gl.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, 0);
+    gl.UseProgram(program);
+    gl.Enable(GL_BLEND);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+  }
+
+  // Stencil bits 1–7 hold a mark that changes every masked frame (1…127): the rectangles last
+  // uploaded get this frame's, and the masked foreground draws only there. Older marks stay
+  // where they are and do not match; when the marks wrap around they are all cleared.
+  static constexpr GLuint kMarkBits = 0xFE;
+  void MarkRects() {
+    if (++frame_mark > 127) {
+      frame_mark = 1;
+      gl.StencilMask(kMarkBits);
+      gl.ClearStencil(0);
+      gl.Clear(GL_STENCIL_BUFFER_BIT);
+    }
+    if (rect_vertices.empty()) return;
+    gl.BindVertexArray(rects.vao);
+    gl.Enable(GL_STENCIL_TEST);
+    gl.StencilMask(kMarkBits);
+    gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    gl.StencilFunc(GL_ALWAYS, frame_mark << 1, kMarkBits);
+    gl.StencilOp(GL_REPLACE, GL_REPLACE, GL_REPLACE);
+    gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(rect_vertices.size()));
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    gl.Disable(GL_STENCIL_TEST);
   }
 
   void Blit(GLuint from, GLuint to, const ClipRect& r) {
@@ -319,44 +503,216 @@ struct Renderer::Impl {
                        GL_NEAREST);
   }
 
-  // Dirty-region bookkeeping on a grid of kTile × kTile pixel tiles: which tiles a list's
-  // triangles can touch (each triangle's bounding box grown by 2 px for its samples'
-  // footprint and float rounding). Thin lines across the room touch few tiles.
-  static constexpr int kTile = 32;
+  // Dirty-region bookkeeping on a grid of kTile × kTile pixel tiles. 16 px measured best on
+  // late frames of a 10-minute run (bench/video_bench.cc): 8 px tiles change 28 % of the
+  // picture instead of 33 % but cost more in per-rectangle calls, 32 px tiles change 42 %.
+  static constexpr int kTile = 16;
   int tiles_x() const { return (options.width_px + kTile - 1) / kTile; }
   int tiles_y() const { return (options.height_px + kTile - 1) / kTile; }
 
-  std::vector<std::uint8_t> Footprint(const DrawList& list) const {
+  std::vector<std::uint8_t> EmptyMask() const {
+    return std::vector<std::uint8_t>(static_cast<std::size_t>(tiles_x()) * tiles_y(), 0);
+  }
+
+  // Calls fn(b, a0, a1) for the tiles [a0, a1] of every tile row b that triangle t can
+  // touch: per row, the x-extent of the triangle within the row's band, everything grown by
+  // kMargin (the samples' footprint and float rounding), so a long thin diagonal touches
+  // the tiles along it, not its bounding box.
+  static constexpr float kMargin = 2.0f;
+  template <typename Fn>
+  void ForEachTileSpan(const Vertex* t, Fn fn) const {
     const int tx = tiles_x(), ty = tiles_y();
-    std::vector<std::uint8_t> mask(static_cast<std::size_t>(tx) * ty, 0);
+    const float w = static_cast<float>(options.width_px), h = static_cast<float>(options.height_px);
+    const float x0 = std::min({t[0].x, t[1].x, t[2].x}) - kMargin;
+    const float x1 = std::max({t[0].x, t[1].x, t[2].x}) + kMargin;
+    const float y0 = std::min({t[0].y, t[1].y, t[2].y}) - kMargin;
+    const float y1 = std::max({t[0].y, t[1].y, t[2].y}) + kMargin;
+    if (!(x1 >= 0 && y1 >= 0 && x0 <= w && y0 <= h)) return;  // also drops NaN
+    const int b0 = std::clamp(static_cast<int>(std::floor(y0 / kTile)), 0, ty - 1);
+    const int b1 = std::clamp(static_cast<int>(std::floor(y1 / kTile)), 0, ty - 1);
+    for (int b = b0; b <= b1; ++b) {
+      // The triangle within the band [lo, hi] of this tile row grown by the margin.
+      const float lo = static_cast<float>(b * kTile) - kMargin;
+      const float hi = static_cast<float>((b + 1) * kTile) + kMargin;
+      float xa = std::numeric_limits<float>::infinity(), xb = -xa;
+      for (int e = 0; e < 3; ++e) {
+        const Vertex& p = t[e];
+        const Vertex& q = t[(e + 1) % 3];
+        if (p.y >= lo && p.y <= hi) {
+          xa = std::min(xa, p.x);
+          xb = std::max(xb, p.x);
+        }
+        for (const float y : {lo, hi}) {  // where edge p–q crosses the band's edges
+          if ((p.y < y) != (q.y < y)) {
+            const float x = p.x + (q.x - p.x) * ((y - p.y) / (q.y - p.y));
+            xa = std::min(xa, x);
+            xb = std::max(xb, x);
+          }
+        }
+      }
+      if (!(xb >= xa)) continue;
+      fn(b, std::clamp(static_cast<int>(std::floor((xa - kMargin) / kTile)), 0, tx - 1),
+         std::clamp(static_cast<int>(std::floor((xb + kMargin) / kTile)), 0, tx - 1));
+    }
+  }
+
+  // Marks the tiles the triangles of list.vertices()[first, first + count) can touch.
+  void AddFootprint(const DrawList& list, int first, int count, std::vector<std::uint8_t>* mask) const {
+    const int tx = tiles_x();
     const std::vector<Vertex>& v = list.vertices();
-    for (std::size_t i = 0; i + 2 < v.size(); i += 3) {
-      const float x0 = std::min({v[i].x, v[i + 1].x, v[i + 2].x}) - 2.0f;
-      const float x1 = std::max({v[i].x, v[i + 1].x, v[i + 2].x}) + 2.0f;
-      const float y0 = std::min({v[i].y, v[i + 1].y, v[i + 2].y}) - 2.0f;
-      const float y1 = std::max({v[i].y, v[i + 1].y, v[i + 2].y}) + 2.0f;
-      const int a0 = std::clamp(static_cast<int>(std::floor(x0 / kTile)), 0, tx - 1);
-      const int a1 = std::clamp(static_cast<int>(std::floor(x1 / kTile)), 0, tx - 1);
-      const int b0 = std::clamp(static_cast<int>(std::floor(y0 / kTile)), 0, ty - 1);
-      const int b1 = std::clamp(static_cast<int>(std::floor(y1 / kTile)), 0, ty - 1);
-      if (x1 < 0 || y1 < 0 || x0 > options.width_px || y0 > options.height_px) continue;
-      for (int b = b0; b <= b1; ++b) {
-        std::fill(mask.begin() + b * tx + a0, mask.begin() + b * tx + a1 + 1, 1);
+    const std::size_t end =
+        std::min(v.size(), static_cast<std::size_t>(first) + static_cast<std::size_t>(count));
+    for (std::size_t i = static_cast<std::size_t>(first); i + 3 <= end; i += 3) {
+      ForEachTileSpan(&v[i], [&](int b, int a0, int a1) {
+        std::fill(mask->begin() + b * tx + a0, mask->begin() + b * tx + a1 + 1, 1);
+      });
+    }
+  }
+
+  // The per-tile triangle lists of a foreground.
+  void BuildTileLists(const DrawList& list, TileLists* out) {
+    const int tx = tiles_x();
+    const std::size_t n = static_cast<std::size_t>(tx) * tiles_y();
+    const std::vector<Vertex>& v = list.vertices();
+    tile_pairs.clear();
+    auto add = [&](std::uint32_t batch, std::uint8_t role, int first, int count) {
+      const std::size_t end = std::min(v.size(), static_cast<std::size_t>(first) + count);
+      for (std::size_t i = static_cast<std::size_t>(first); i + 3 <= end; i += 3) {
+        const TriangleRef ref{static_cast<std::uint32_t>(i), batch, role};
+        ForEachTileSpan(&v[i], [&](int b, int a0, int a1) {
+          for (int a = a0; a <= a1; ++a) tile_pairs.push_back({static_cast<std::uint32_t>(b * tx + a), ref});
+        });
+      }
+    };
+    const std::vector<DrawBatch>& batches = list.batches();
+    for (std::size_t k = 0; k < batches.size(); ++k) {
+      const DrawBatch& b = batches[k];
+      const auto id = static_cast<std::uint32_t>(k);
+      if (b.kind == DrawBatch::Kind::kTriangles) {
+        add(id, 0, b.first, b.count);
+      } else {
+        add(id, 1, b.first, b.count);
+        add(id, 2, b.cover_first, b.cover_count);
+      }
+    }
+    // Counting sort by tile, stable: each tile's list stays in drawing order.
+    out->offsets.assign(n + 1, 0);
+    for (const auto& [tile, ref] : tile_pairs) ++out->offsets[tile + 1];
+    for (std::size_t t = 0; t < n; ++t) out->offsets[t + 1] += out->offsets[t];
+    out->refs.resize(tile_pairs.size());
+    std::vector<std::uint32_t> fill(out->offsets.begin(), out->offsets.end() - 1);
+    for (const auto& [tile, ref] : tile_pairs) out->refs[fill[tile]++] = ref;
+  }
+
+  // The triangles of `list` that can touch a marked tile (per `lists`), in their batches and
+  // order, into part_vertices/part_batches: drawn masked to the marked tiles, the others
+  // would draw nothing, so leaving them out spares their rasterisation.
+  void SelectPart(const DrawList& list, const TileLists& lists, const std::vector<std::uint8_t>& tiles_mask) {
+    const std::vector<Vertex>& v = list.vertices();
+    needed.assign(v.size() / 3 + 1, 0);
+    for (std::size_t t = 0; t < tiles_mask.size(); ++t) {
+      if (!tiles_mask[t]) continue;
+      for (std::uint32_t i = lists.offsets[t]; i < lists.offsets[t + 1]; ++i) needed[lists.refs[i].vertex / 3] = 1;
+    }
+    part_vertices.clear();
+    part_batches.clear();
+    auto copy = [&](int first, int count) {
+      const int begin = static_cast<int>(part_vertices.size());
+      for (int i = first; i + 3 <= first + count; i += 3) {
+        if (needed[static_cast<std::size_t>(i) / 3]) part_vertices.insert(part_vertices.end(), v.begin() + i, v.begin() + i + 3);
+      }
+      return std::pair{begin, static_cast<int>(part_vertices.size()) - begin};
+    };
+    for (const DrawBatch& b : list.batches()) {
+      DrawBatch p = b;
+      std::tie(p.first, p.count) = copy(b.first, b.count);
+      if (b.kind == DrawBatch::Kind::kStencilFill) {
+        std::tie(p.cover_first, p.cover_count) = copy(b.cover_first, b.cover_count);
+        if (p.cover_count == 0) continue;  // it paints no changed tile
+      } else if (p.count == 0) {
+        continue;
+      }
+      part_batches.push_back(p);
+    }
+  }
+
+  // Tiles whose triangle lists differ between two foregrounds (kind, clip and vertices of
+  // every triangle, in order): elsewhere the two draw the same samples on the same
+  // background.
+  std::vector<std::uint8_t> ChangedTiles(const DrawList& la, const TileLists& ta,
+                                         const DrawList& lb, const TileLists& tb) const {
+    std::vector<std::uint8_t> mask = EmptyMask();
+    const std::vector<Vertex>& va = la.vertices();
+    const std::vector<Vertex>& vb = lb.vertices();
+    const std::vector<DrawBatch>& ba = la.batches();
+    const std::vector<DrawBatch>& bb = lb.batches();
+    for (std::size_t t = 0; t < mask.size(); ++t) {
+      const std::uint32_t a0 = ta.offsets[t], a1 = ta.offsets[t + 1];
+      const std::uint32_t b0 = tb.offsets[t], b1 = tb.offsets[t + 1];
+      bool same = a1 - a0 == b1 - b0;
+      for (std::uint32_t i = 0; same && i < a1 - a0; ++i) {
+        const TriangleRef& ra = ta.refs[a0 + i];
+        const TriangleRef& rb = tb.refs[b0 + i];
+        const DrawBatch& x = ba[ra.batch];
+        const DrawBatch& y = bb[rb.batch];
+        same = ra.role == rb.role && x.clipped == y.clipped && (!x.clipped || x.clip == y.clip) &&
+               std::memcmp(&va[ra.vertex], &vb[rb.vertex], 3 * sizeof(Vertex)) == 0;
+      }
+      mask[t] = same ? 0 : 1;
+    }
+    return mask;
+  }
+
+  static bool SameRange(const DrawList& a, const DrawList& b, int first, int count) {
+    return count == 0 || std::memcmp(a.vertices().data() + first, b.vertices().data() + first,
+                                     static_cast<std::size_t>(count) * sizeof(Vertex)) == 0;
+  }
+
+  // Tiles where drawing `a` and drawing `b` (each on a clear picture) can leave different
+  // samples: the batches up to the first that differs (its parameters or its vertices) are
+  // the same GL commands on the same vertices; every batch from there on, in either list,
+  // may draw anything within its footprint.
+  std::vector<std::uint8_t> DiffFootprint(const DrawList& a, const DrawList& b) const {
+    const std::vector<DrawBatch>& ba = a.batches();
+    const std::vector<DrawBatch>& bb = b.batches();
+    std::size_t k = 0;
+    while (k < ba.size() && k < bb.size() && ba[k] == bb[k] &&
+           SameRange(a, b, ba[k].first, ba[k].count) &&
+           SameRange(a, b, ba[k].cover_first, ba[k].cover_count)) {
+      ++k;
+    }
+    std::vector<std::uint8_t> mask = EmptyMask();
+    for (const auto& [list, batches] : {std::pair{&a, &ba}, std::pair{&b, &bb}}) {
+      for (std::size_t j = k; j < batches->size(); ++j) {
+        const DrawBatch& batch = (*batches)[j];
+        AddFootprint(*list, batch.first, batch.count, &mask);
+        if (batch.kind == DrawBatch::Kind::kStencilFill) {
+          AddFootprint(*list, batch.cover_first, batch.cover_count, &mask);
+        }
       }
     }
     return mask;
   }
 
-  // Blits the marked tiles: horizontal runs of marked tiles, merged with the run of the
-  // same columns in the row above, so a band of tiles is one call.
-  void BlitTiles(GLuint from, GLuint to, const std::vector<std::uint8_t>& mask) {
+  static void OrInto(const std::vector<std::uint8_t>& from, std::vector<std::uint8_t>* to) {
+    for (std::size_t i = 0; i < to->size(); ++i) (*to)[i] |= from[i];
+  }
+  static std::int64_t Count(const std::vector<std::uint8_t>& mask) {
+    return std::count(mask.begin(), mask.end(), std::uint8_t{1});
+  }
+
+  // Calls fn(rect) for rectangles covering exactly the marked tiles: horizontal runs of
+  // marked tiles, merged with the run of the same columns in the row above, so a band of
+  // tiles is one rectangle.
+  template <typename Fn>
+  void ForEachRun(const std::vector<std::uint8_t>& mask, Fn fn) const {
     const int tx = tiles_x(), ty = tiles_y(), w = options.width_px, h = options.height_px;
     struct Run {
       int a0, a1, b0, b1;  // tiles [a0, a1) × [b0, b1)
     };
     std::vector<Run> open, next;
     auto flush = [&](const Run& r) {
-      Blit(from, to, {r.a0 * kTile, r.b0 * kTile, std::min(w, r.a1 * kTile), std::min(h, r.b1 * kTile)});
+      fn(ClipRect{r.a0 * kTile, r.b0 * kTile, std::min(w, r.a1 * kTile), std::min(h, r.b1 * kTile)});
     };
     for (int b = 0; b < ty; ++b) {
       next.clear();
@@ -385,7 +741,51 @@ struct Renderer::Impl {
     for (const Run& o : open) flush(o);
   }
 
-  void Draw(const Scene& scene, Image* image) {
+  void BlitTiles(GLuint from, GLuint to, const std::vector<std::uint8_t>& mask) {
+    ForEachRun(mask, [&](const ClipRect& r) { Blit(from, to, r); });
+  }
+
+  // The multisampled framebuffer of a cache slot, created on first use.
+  GLuint BackgroundFbo(CachedBackground& b) {
+    if (b.fbo != 0) return b.fbo;
+    gl.GenRenderbuffers(1, &b.color);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, b.color);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, options.msaa_samples, GL_RGBA8,
+                                      options.width_px, options.height_px);
+    gl.GenFramebuffers(1, &b.fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, b.fbo);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, b.color);
+    if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw RenderError("render: background framebuffer incomplete");
+    }
+    return b.fbo;
+  }
+
+  // Reads resolve_fbo into `frame`: everything, or only the marked tiles.
+  void ReadBack(const std::vector<std::uint8_t>* tiles) {
+    const int w = options.width_px, h = options.height_px;
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo);
+    gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    if (tiles == nullptr) {
+      frame.width = w;
+      frame.height = h;
+      frame.rgb.resize(static_cast<std::size_t>(w) * h * 3);
+      gl.ReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, frame.rgb.data());
+      stats.tiles_read += tiles_x() * tiles_y();
+      return;
+    }
+    gl.PixelStorei(GL_PACK_ROW_LENGTH, w);
+    ForEachRun(*tiles, [&](const ClipRect& r) {
+      gl.ReadPixels(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0, GL_RGB, GL_UNSIGNED_BYTE,
+                    frame.rgb.data() + (static_cast<std::size_t>(r.y0) * w + r.x0) * 3);
+    });
+    gl.PixelStorei(GL_PACK_ROW_LENGTH, 0);
+    stats.tiles_read += Count(*tiles);
+  }
+
+  // Draws `scene` into `frame`.
+  void Draw(const Scene& scene) {
     const int w = options.width_px, h = options.height_px;
     const ClipRect whole{0, 0, w, h};
     const Layout layout = ComputeLayout(scene, w, h);
@@ -395,8 +795,6 @@ struct Renderer::Impl {
     gl.Viewport(0, 0, w, h);
     gl.UseProgram(program);
     gl.Uniform2f(size_uniform, static_cast<float>(w), static_cast<float>(h));
-    gl.BindVertexArray(vao);
-    gl.BindBuffer(GL_ARRAY_BUFFER, vbo);
     gl.Enable(GL_BLEND);
     // Straight alpha for colour; alpha accumulates so the target stays opaque.
     gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
@@ -414,58 +812,100 @@ struct Renderer::Impl {
       gl.Clear(GL_STENCIL_BUFFER_BIT);
     }
     stencil_clean = false;
-    const bool was_in_sync = in_sync;
+    const bool was_in_sync = in_sync && current_background >= 0;
     in_sync = false;
+    ++stats.frames;
+    const std::int64_t all_tiles = static_cast<std::int64_t>(tiles_x()) * tiles_y();
 
-    // The background of consecutive frames is usually the same (the world does not move):
-    // its multisampled pixels are kept and copied sample for sample, which gives exactly the
-    // pixels drawing it again would. Only where the last frame's foreground drew must it be
-    // restored, and only there and where this frame's foreground draws can the resolved
-    // picture change.
+    // The background of consecutive frames is usually one of a few (the world does not
+    // move): its multisampled pixels are kept and copied sample for sample, which gives
+    // exactly the pixels drawing it again would. Only where the last frame's foreground drew
+    // (or where the last frame's background differs from this one's) must it be restored,
+    // and only there and where this frame's foreground draws can the resolved picture change.
     std::optional<std::vector<std::uint8_t>> changed;  // tiles; unset: everything
-    if (options.reuse_background && background_valid && background.SameAs(cached_background)) {
-      if (was_in_sync) {
-        BlitTiles(background_fbo, msaa_fbo, last_foreground);
-        changed = last_foreground;
+    if (!backgrounds.empty()) BuildTileLists(foreground, &tiles);
+    if (was_in_sync) changed = ChangedTiles(last_foreground_list, last_tiles, foreground, tiles);
+    int hit = -1;
+    for (std::size_t i = 0; i < backgrounds.size(); ++i) {
+      if (backgrounds[i].valid && background.SameAs(backgrounds[i].list)) hit = static_cast<int>(i);
+    }
+    if (changed && hit != current_background) {
+      const DrawList& previous = backgrounds[static_cast<std::size_t>(current_background)].list;
+      OrInto(DiffFootprint(previous, hit >= 0 ? backgrounds[static_cast<std::size_t>(hit)].list : background),
+             &*changed);
+    }
+    bool masked = false;  // the foreground is drawn only in the changed tiles
+    if (hit >= 0) {
+      CachedBackground& b = backgrounds[static_cast<std::size_t>(hit)];
+      if (changed) {
+        BlitTiles(b.fbo, msaa_fbo, *changed);
+        stats.tiles_restored += Count(*changed);
+        masked = true;
       } else {
-        Blit(background_fbo, msaa_fbo, whole);
+        Blit(b.fbo, msaa_fbo, whole);
+        stats.tiles_restored += all_tiles;
       }
       gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+      current_background = hit;
     } else {
-      background_valid = false;
+      ++stats.backgrounds_drawn;
       const Rgba bg = palette::kBackground;
       gl.ClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
       gl.Clear(GL_COLOR_BUFFER_BIT);
       Submit(background);
-      if (options.reuse_background) {
-        Blit(msaa_fbo, background_fbo, whole);
+      if (!backgrounds.empty()) {
+        // The least recently used slot (an empty one first).
+        std::size_t slot = 0;
+        for (std::size_t i = 1; i < backgrounds.size(); ++i) {
+          if (backgrounds[i].last_used < backgrounds[slot].last_used) slot = i;
+        }
+        CachedBackground& b = backgrounds[slot];
+        b.valid = false;
+        Blit(msaa_fbo, BackgroundFbo(b), whole);
         gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
-        std::swap(cached_background, background);
-        background_valid = true;
+        std::swap(b.list, background);
+        b.valid = true;
+        current_background = static_cast<int>(slot);
       }
     }
-    Submit(foreground);
-    last_foreground = Footprint(foreground);
-    // Resolve the samples where this frame or the last drew a foreground.
-    if (changed) {
-      for (std::size_t i = 0; i < changed->size(); ++i) (*changed)[i] |= last_foreground[i];
-      BlitTiles(msaa_fbo, resolve_fbo, *changed);
+    if (current_background >= 0) backgrounds[static_cast<std::size_t>(current_background)].last_used = ++use_count;
+    // The changed tiles' rectangles, for the mark and the resolve (everything when unset).
+    UploadTileRects(changed ? &*changed : nullptr);
+    if (masked && rect_vertices.empty()) {
+      // Nothing moved: the picture is the last one.
+    } else if (masked) {
+      MarkRects();
+      SelectPart(foreground, tiles, *changed);
+      Submit(part_vertices, part_batches, /*masked=*/true);
     } else {
-      Blit(msaa_fbo, resolve_fbo, whole);
+      Submit(foreground);
     }
-    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo);
-    gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
-    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-    image->width = w;
-    image->height = h;
-    image->rgb.resize(static_cast<std::size_t>(w) * h * 3);
-    gl.ReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, image->rgb.data());
+    // Resolve and read back only the tiles that changed. Without reuse the frame is made as
+    // it always was (the reference the reuse is tested against): glBlitFramebuffer
+    // resolves, ResolveRects' shader does the same arithmetic in one draw for any tiles.
+    if (backgrounds.empty()) {
+      Blit(msaa_fbo, resolve_fbo, whole);
+      gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+    } else {
+      ResolveRects();
+    }
+    if (changed) {
+      stats.tiles_resolved += Count(*changed);
+      ReadBack(&*changed);
+    } else {
+      stats.tiles_resolved += all_tiles;
+      ReadBack(nullptr);
+    }
+    if (!backgrounds.empty()) {
+      std::swap(last_foreground_list, foreground);
+      std::swap(last_tiles, tiles);
+    }
     const GLenum err = gl.GetError();
     if (err != GL_NO_ERROR) {
       throw RenderError("render: OpenGL error " + std::to_string(err) + " while drawing");
     }
     stencil_clean = true;
-    in_sync = options.reuse_background;
+    in_sync = !backgrounds.empty();
   }
 };
 
@@ -482,12 +922,27 @@ Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl
 Renderer::~Renderer() { impl_->Destroy(); }
 
 Image Renderer::Render(const Scene& scene) {
-  Image image;
-  impl_->Draw(scene, &image);
-  return image;
+  impl_->Draw(scene);
+  return impl_->frame;
 }
 
-void Renderer::Render(const Scene& scene, Image* image) { impl_->Draw(scene, image); }
+void Renderer::Render(const Scene& scene, Image* image) {
+  impl_->Draw(scene);
+  image->width = impl_->frame.width;
+  image->height = impl_->frame.height;
+  image->rgb.assign(impl_->frame.rgb.begin(), impl_->frame.rgb.end());
+}
+
+const Image& Renderer::Draw(const Scene& scene) {
+  impl_->Draw(scene);
+  return impl_->frame;
+}
+
+RenderStats Renderer::stats() const {
+  RenderStats s = impl_->stats;
+  s.tiles_per_frame = impl_->tiles_x() * impl_->tiles_y();
+  return s;
+}
 
 Layout Renderer::LayoutFor(const Scene& scene) const {
   return ComputeLayout(scene, impl_->options.width_px, impl_->options.height_px);

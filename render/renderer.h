@@ -6,12 +6,14 @@
 // size gives byte-identical pixels, whatever was drawn before. One Renderer is used from one
 // thread at a time; it makes its context current on each call.
 //
-// Frames of a run share their background (world, grid, legend): the renderer keeps its
-// multisampled pixels, restores them only in the 32 px tiles the previous frame's foreground
-// touched, and resolves only the tiles that changed. The result equals drawing everything
-// (tested), the cost is that of the moving parts.
+// Frames of a run share their background (world, grid, legend): the renderer keeps the
+// multisampled pixels of the last few backgrounds, restores them only in the 32 px tiles
+// the previous frame's foreground touched (and where the previous frame's background
+// differs), resolves only the tiles that changed and reads back only those. The result
+// equals drawing everything (tested), the cost is that of the moving parts.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 
 #include "render/image.h"
@@ -27,6 +29,21 @@ struct RendererOptions {
   // Keep the last frame's background (world, grid, legend) and copy it when the next frame's
   // is the same instead of drawing it again. The pixels are identical either way.
   bool reuse_background{true};
+  // How many distinct backgrounds are kept for reuse (the least recently used is replaced).
+  // A run's frames alternate between a few: the legend lists the beams only while a scan
+  // is shown. Each costs 4 bytes × msaa_samples per pixel (14.7 MB at 1280×720, 4 samples),
+  // allocated when first needed.
+  int background_cache{4};
+};
+
+// What a renderer has done since it was made: how much of its work the reuse saved.
+struct RenderStats {
+  std::int64_t frames{0};
+  std::int64_t backgrounds_drawn{0};  // frames whose background was drawn, not copied
+  std::int64_t tiles_restored{0};     // 32 px tiles copied from a kept background
+  std::int64_t tiles_resolved{0};     // tiles resolved from the multisampled picture
+  std::int64_t tiles_read{0};         // tiles read back into the frame
+  int tiles_per_frame{0};             // tiles of one whole picture
 };
 
 class Renderer {
@@ -41,6 +58,10 @@ class Renderer {
   Image Render(const Scene& scene);
   // Same, reusing `image`'s storage (resized as needed).
   void Render(const Scene& scene, Image* image);
+  // Same, without a copy: the renderer's own frame, valid until the next call.
+  const Image& Draw(const Scene& scene);
+
+  RenderStats stats() const;
 
   // Where `scene` lands in this renderer's picture (camera, map viewport, panel).
   Layout LayoutFor(const Scene& scene) const;

@@ -3,7 +3,7 @@
 # Usage: scripts/bench.sh [BUILD_DIR]
 set -euo pipefail
 build=${1:-build}
-for b in engine_bench slam_bench render_bench scenario_bench apps_bench; do
+for b in engine_bench slam_bench render_bench scenario_bench apps_bench video_bench; do
   exe="$build/bench/$b"
   [ -x "$exe" ] || continue
   echo "== $b"

@@ -2,3 +2,4 @@
 include(${CMAKE_CURRENT_SOURCE_DIR}/apps.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/scenario.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/workflow.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/video.cmake OPTIONAL)

@@ -220,6 +220,54 @@ TEST(RendererReuseTest, ReusingTheBackgroundGivesTheSamePixelsAsDrawingEverythin
   }
 }
 
+// A run's frames as the incremental renderer meets them: paths that grow, beams that come
+// and go with the scans (which changes the legend, so the background alternates), an
+// estimated wall that appears, and a frame that repeats the last one.
+std::vector<Scene> RunLikeFrames() {
+  std::vector<Scene> frames;
+  for (int k = 0; k < 24; ++k) {
+    Scene s = MakeDemoScene(0.3 + 0.02 * k);
+    if (k % 3 == 1) s.rays.clear();  // no scan in this frame: no beam entries in the legend
+    if (k < 8 && !s.estimated_walls.empty()) s.estimated_walls.pop_back();
+    frames.push_back(s);
+    if (k == 12) frames.push_back(s);  // nothing moved
+  }
+  return frames;
+}
+
+TEST(RendererReuseTest, AlternatingBackgroundsAndPartialRedrawsGiveTheSamePixelsAsDrawingEverything) {
+  RendererOptions fresh_options;
+  fresh_options.reuse_background = false;  // every frame drawn whole, resolved by glBlitFramebuffer
+  Renderer reusing, fresh(fresh_options);
+  const std::vector<Scene> frames = RunLikeFrames();
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const Image& a = reusing.Draw(frames[k]);
+    const Image& b = fresh.Draw(frames[k]);
+    ASSERT_EQ(a.rgb.size(), b.rgb.size());
+    EXPECT_TRUE(a.rgb == b.rgb) << "frame " << k;
+  }
+  // The reuse did happen: the two legends' backgrounds were drawn once each (plus the
+  // estimated wall's legend entry: three backgrounds in all), and later frames were
+  // resolved only where they changed.
+  const RenderStats st = reusing.stats();
+  EXPECT_EQ(st.frames, static_cast<std::int64_t>(frames.size()));
+  EXPECT_LE(st.backgrounds_drawn, 4);
+  EXPECT_LT(st.tiles_resolved, st.frames * st.tiles_per_frame / 2);
+  EXPECT_EQ(fresh.stats().backgrounds_drawn, fresh.stats().frames);
+}
+
+TEST(RendererReuseTest, ARepeatedFrameChangesNoTile) {
+  Renderer r;
+  const Scene s = MakeDemoScene(0.4);
+  const Image first = r.Render(s);
+  const RenderStats before = r.stats();
+  const Image second = r.Render(s);
+  const RenderStats after = r.stats();
+  EXPECT_TRUE(first.rgb == second.rgb);
+  EXPECT_EQ(after.tiles_resolved, before.tiles_resolved);
+  EXPECT_EQ(after.backgrounds_drawn, before.backgrounds_drawn);
+}
+
 TEST_F(RendererTest, DifferentFramesDiffer) {
   // Guards the determinism test against a renderer that ignores its input.
   EXPECT_FALSE(renderer_->Render(MakeDemoScene(0.3)).rgb == renderer_->Render(MakeDemoScene(0.6)).rgb);
@@ -248,6 +296,9 @@ TEST(RendererOptionsTest, RejectsBadSizeAndSampleCount) {
   EXPECT_THROW(Renderer{o}, RenderError);
   o = RendererOptions{};
   o.msaa_samples = 64;
+  EXPECT_THROW(Renderer{o}, RenderError);
+  o = RendererOptions{};
+  o.background_cache = 0;
   EXPECT_THROW(Renderer{o}, RenderError);
 }
 

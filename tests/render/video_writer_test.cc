@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <string>
 
@@ -77,6 +79,80 @@ TEST(VideoWriterTest, Mp4IsH264Yuv420pWithOneFramePerClockTick) {
   EXPECT_EQ(probe.count("width") ? probe.at("width") : "", "320");
   EXPECT_EQ(probe.count("height") ? probe.at("height") : "", "180");
   EXPECT_EQ(probe.count("nb_read_frames") ? probe.at("nb_read_frames") : "", "21");
+}
+
+// The frames of an .mp4, decoded by ffmpeg to rgb24.
+std::vector<Image> DecodeFrames(const std::string& path, int w, int h) {
+  const std::string cmd = "ffmpeg -v error -i '" + path + "' -f rawvideo -pix_fmt rgb24 - 2>/dev/null";
+  std::vector<Image> frames;
+  std::FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return frames;
+  const std::size_t bytes = static_cast<std::size_t>(w) * h * 3;
+  for (;;) {
+    Image img{w, h, std::vector<std::uint8_t>(bytes)};
+    if (std::fread(img.rgb.data(), 1, bytes, p) != bytes) break;
+    frames.push_back(std::move(img));
+  }
+  pclose(p);
+  return frames;
+}
+
+// A picture of six flat colour bands and a 32 px square of the seventh colour at column x0.
+Image Bands(int w, int h, int square_x0) {
+  const std::uint8_t colours[7][3] = {{255, 255, 255}, {0, 0, 0},     {213, 94, 0},   {0, 114, 178},
+                                      {0, 158, 115},   {240, 228, 66}, {204, 121, 167}};
+  Image img{w, h, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h * 3)};
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const bool square = x >= square_x0 && x < square_x0 + 32 && y >= 8 && y < 40;
+      const std::uint8_t* c = colours[square ? 6 : (x * 6) / w];
+      std::copy(c, c + 3, img.rgb.begin() + (static_cast<std::size_t>(y) * w + x) * 3);
+    }
+  }
+  return img;
+}
+
+TEST(VideoWriterTest, Mp4FramesDecodeToTheirColoursWhereverTheyChanged) {
+  // The writer converts to BT.709 yuv420p itself, only in the blocks that changed since the
+  // last frame, and tags the stream: decoded, every frame must show its own colours — the
+  // bands, and the square where it is now, not where it was.
+  VideoWriter::CheckFfmpeg("ffmpeg", VideoFormat::kMp4);
+  const std::string path = ::testing::TempDir() + "render_video_colours.mp4";
+  const int w = 192, h = 96;
+  VideoOptions o;
+  o.path = path;
+  o.width_px = w;
+  o.height_px = h;
+  o.crf = 10;
+  std::vector<Image> sent;
+  {
+    VideoWriter video(o);
+    for (int k = 0; k < 8; ++k) {
+      sent.push_back(Bands(w, h, 8 + 16 * k));
+      video.AddFrame(sent.back());
+    }
+    video.Close();
+  }
+  const std::vector<Image> got = DecodeFrames(path, w, h);
+  ASSERT_EQ(got.size(), sent.size());
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    int worst = 0;
+    // Sample points inside the flat areas (chroma is shared by 2×2 blocks, and x264 smooths
+    // edges): every 8th pixel at least 4 px from any colour edge.
+    for (int y = 4; y < h - 4; y += 8) {
+      for (int x = 4; x < w - 4; x += 8) {
+        bool flat = true;
+        const Rgb c = sent[k].at(x, y);
+        for (int dy = -4; dy <= 4 && flat; ++dy) {
+          for (int dx = -4; dx <= 4 && flat; ++dx) flat = sent[k].at(x + dx, y + dy) == c;
+        }
+        if (!flat) continue;
+        const Rgb d = got[k].at(x, y);
+        worst = std::max({worst, std::abs(d.r - c.r), std::abs(d.g - c.g), std::abs(d.b - c.b)});
+      }
+    }
+    EXPECT_LE(worst, 6) << "frame " << k;
+  }
 }
 
 TEST(VideoWriterTest, GifHasTheSameFrameCount) {
