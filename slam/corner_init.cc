@@ -13,6 +13,7 @@ CornerAugmentation AddCornerFromLine(EkfSlam& f, const MapLine& known, CornerTyp
   const Eigen::Vector2d wall = known.wall;
   const Eigen::MatrixXd J_source = known.J.leftCols(source.dim);
   const Vec2 source_corner = known.a;
+  const Vec2 known_a = known.a, known_b = known.b;
 
   const Eigen::Vector3d pose = f.mean().head<3>();
   const SensorModel& model = f.robot().sensors[sensor];
@@ -35,11 +36,12 @@ CornerAugmentation AddCornerFromLine(EkfSlam& f, const MapLine& known, CornerTyp
   const Vec2 corner_point{init.corner(0), init.corner(1)};
   if (from_wall) {
     // W's observed extent, measured from the corner point along the segment it becomes.
-    const double s_c = Dot(UnitVector(wall(1)), corner_point);
+    const Vec2 u = UnitVector(wall(1));
+    const double s_c = Dot(u, corner_point);
     const bool segment_runs_along_wall =
         (type == CornerType::kConcave) == (known_segment == CornerSegment::kA);
-    const double known_extent = segment_runs_along_wall ? source.extent_max_m - s_c
-                                                        : s_c - source.extent_min_m;
+    const double known_extent = segment_runs_along_wall ? Dot(u, known_b) - s_c
+                                                        : s_c - Dot(u, known_a);
     f.ExtendExtent(out.corner_id, known_segment, known_extent);
   } else {
     // Chaining: the shared segment runs between the two corner points, closed at both.

@@ -8,6 +8,7 @@
 #include "slam/feature_init.h"
 #include "slam/range_noise.h"
 #include "slam/range_prediction.h"
+#include "slam/wall_model.h"
 
 namespace irslam::slam {
 
@@ -29,6 +30,9 @@ std::optional<WallCandidate> FitPendingWall(const EkfSlam& filter, const Pending
     free_point += MakeBeamRay(pose, sensor).origin;
   }
   free_point = free_point / static_cast<double>(m);
+  Vec2 centroid{};
+  for (const Vec2& p : points) centroid += p;
+  centroid = centroid / static_cast<double>(m);
   WallFit fit;
   try {
     fit = FitWallTls(points, free_point);
@@ -37,6 +41,7 @@ std::optional<WallCandidate> FitPendingWall(const EkfSlam& filter, const Pending
   }
   WallCandidate c;
   c.wall = fit.wall;
+  c.centroid = centroid;
   c.G_x = Eigen::MatrixXd::Zero(2, filter.state_size());
   c.measurement_cov.setZero();
   for (int j = 0; j < m; ++j) {
@@ -68,9 +73,13 @@ bool WallCandidateReady(const WallCandidate& candidate, const PendingWall& pendi
 }
 
 int AddWall(EkfSlam& filter, const WallCandidate& candidate) {
-  const int id =
-      filter.AddFeature(StateKind::kWall, candidate.wall, candidate.G_x, candidate.measurement_cov);
-  filter.SetExtent(id, candidate.extent_min_m, candidate.extent_max_m);
+  const Vec2 anchor = candidate.centroid;
+  const Eigen::Matrix2d J = WallAboutAnchorJacobian(candidate.wall(1), anchor);
+  const int id = filter.AddFeature(StateKind::kWall, WallAboutAnchor(candidate.wall, anchor),
+                                   J * candidate.G_x,
+                                   J * candidate.measurement_cov * J.transpose(), anchor);
+  const double shift = Dot(UnitVector(candidate.wall(1)), anchor);
+  filter.SetExtent(id, candidate.extent_min_m - shift, candidate.extent_max_m - shift);
   return id;
 }
 

@@ -41,13 +41,14 @@ struct PendingWall {
   double last_sample_odometer_m{-1e9};
 };
 
-// A fitted wall ready to be augmented.
+// A fitted wall ready to be augmented (as the line about the origin).
 struct WallCandidate {
   Eigen::Vector2d wall;                // (r_w, φ_w)
   Eigen::MatrixXd G_x;                 // 2 × state size
   Eigen::Matrix2d measurement_cov;     // G_z R G_zᵀ
   double direction_sigma_rad{0.0};
   double extent_min_m{0.0}, extent_max_m{0.0};  // hit points along u(φ_w)
+  Vec2 centroid;                       // of the hit points: the anchor of the wall's state
 };
 
 // Fits the pending wall; nullopt when it has fewer than two usable points or no direction.
@@ -57,7 +58,8 @@ std::optional<WallCandidate> FitPendingWall(const EkfSlam& filter, const Pending
 bool WallCandidateReady(const WallCandidate& candidate, const PendingWall& pending,
                         const WallInitOptions& options);
 
-// Adds the wall to the filter (full joint covariance, extent set); returns its id.
+// Adds the wall to the filter (full joint covariance, extent set), anchored at the centroid
+// of its hit points (ekf_slam.h; there d = 0 and d, φ are uncorrelated); returns its id.
 int AddWall(EkfSlam& filter, const WallCandidate& candidate);
 
 // Removes every pose clone no pending wall refers to.

@@ -103,7 +103,12 @@ RangePrediction PredictRange(const Eigen::Vector3d& pose, const StateBlock& bloc
                              const Eigen::Vector3d& feature, CornerSegment segment,
                              const SensorModel& sensor, double max_incidence_rad) {
   if (block.kind == StateKind::kWall) {
-    return PredictWallRange(pose, feature.head<2>(), sensor, max_incidence_rad);
+    // The anchored wall in the frame translated to its anchor (ranges and Jacobians do not
+    // change with a translation; `along_m` becomes relative to the anchor).
+    Eigen::Vector3d local = pose;
+    local(0) -= block.anchor.x;
+    local(1) -= block.anchor.y;
+    return PredictWallRange(local, feature.head<2>(), sensor, max_incidence_rad);
   }
   return PredictCornerRange(pose, feature, CornerTypeOf(block.kind), segment, sensor,
                             max_incidence_rad);
@@ -281,7 +286,7 @@ int EkfSlam::AddPoseClone() {
 
 int EkfSlam::AddFeature(StateKind kind, const Eigen::VectorXd& value,
                         const Eigen::MatrixXd& G_x,
-                        const Eigen::MatrixXd& measurement_covariance) {
+                        const Eigen::MatrixXd& measurement_covariance, Vec2 anchor) {
   const int n = state_size();
   const int dim = static_cast<int>(value.size());
   assert(dim == (kind == StateKind::kWall ? 2 : 3));
@@ -305,6 +310,7 @@ int EkfSlam::AddFeature(StateKind kind, const Eigen::VectorXd& value,
   block.kind = kind;
   block.offset = n;
   block.dim = dim;
+  block.anchor = kind == StateKind::kWall ? anchor : Vec2{};
   block.first_estimate.head(dim) = value;
   blocks_.push_back(block);
   WrapAngles();

@@ -27,6 +27,7 @@
 #include <Eigen/Core>
 
 #include "core/pose2.h"
+#include "core/vec2.h"
 #include "slam/corner_model.h"
 #include "slam/robot_model.h"
 
@@ -51,8 +52,16 @@ struct StateBlock {
   int offset{0};              // index of its first entry in x
   int dim{0};                 // 2 for walls, 3 otherwise
   Eigen::Vector3d first_estimate{Eigen::Vector3d::Zero()};  // FEJ linearisation point
-  // Observed extent (see MapFeature): wall [s_min, s_max] along u(φ_w) from the foot point;
-  // corner: a_max along A (extent_min_m), b_max along B (extent_max_m).
+  // Walls only: the wall's state is (d, φ) of the line {p : n(φ)·(p − anchor) = d}, a point
+  // of the wall where it was first seen (wall_model.h). Anchoring keeps the lever arm of φ
+  // at the robot's distance from that point instead of the world origin's (which can be
+  // 10 m away in an apartment): with (r, φ) about the origin a first-estimate error of a
+  // degree moves the FEJ linearisation point by |n·o|·δφ ≈ 15 cm at 8 m, and the range
+  // Jacobian's r and φ terms, which nearly cancel, lose their sign.
+  Vec2 anchor;
+  // Observed extent (see MapFeature): wall [s_min, s_max] along u(φ_w) from the anchor's
+  // foot point on the line; corner: a_max along A (extent_min_m), b_max along B
+  // (extent_max_m).
   double extent_min_m{0.0};
   double extent_max_m{0.0};
 };
@@ -101,9 +110,10 @@ class EkfSlam {
   // Appends a copy of the current robot pose (stochastic cloning); returns its id.
   int AddPoseClone();
   // Appends a feature of value `value` = g(x, z) with G_x (dim × state_size()) and the
-  // measurement part G_z R G_zᵀ (dim × dim); returns its id.
+  // measurement part G_z R G_zᵀ (dim × dim); returns its id. A wall's value is (d, φ)
+  // about `anchor` (the origin by default: then d = r_w).
   int AddFeature(StateKind kind, const Eigen::VectorXd& value, const Eigen::MatrixXd& G_x,
-                 const Eigen::MatrixXd& measurement_covariance);
+                 const Eigen::MatrixXd& measurement_covariance, Vec2 anchor = {});
   // Removes a block; the joint covariance of the rest is kept.
   void RemoveState(int id);
   // Widens a feature's observed extent to include `along_m` on `segment`.

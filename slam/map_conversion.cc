@@ -1,5 +1,7 @@
 #include "slam/map_conversion.h"
 
+#include "slam/wall_model.h"
+
 namespace irslam::slam {
 
 std::vector<MapFeature> MapOfFilter(const EkfSlam& filter) {
@@ -11,11 +13,23 @@ std::vector<MapFeature> MapOfFilter(const EkfSlam& filter) {
     f.type = b.kind == StateKind::kWall            ? MapFeature::Type::kWall
              : b.kind == StateKind::kConcaveCorner ? MapFeature::Type::kConcaveCorner
                                                    : MapFeature::Type::kConvexCorner;
-    f.params.head(b.dim) = filter.mean().segment(b.offset, b.dim);
-    f.covariance.topLeftCorner(b.dim, b.dim) =
-        filter.covariance().block(b.offset, b.offset, b.dim, b.dim);
     f.extent_min = b.extent_min_m;
     f.extent_max = b.extent_max_m;
+    if (b.kind == StateKind::kWall) {
+      // The anchored state as the line about the origin (MapFeature's convention).
+      const Eigen::Vector2d line =
+          WallAboutOrigin(filter.mean().segment<2>(b.offset), b.anchor);
+      const Eigen::Matrix2d J = WallAboutOriginJacobian(line(1), b.anchor);
+      f.params.head<2>() = line;
+      f.covariance.topLeftCorner<2, 2>() =
+          J * filter.covariance().block<2, 2>(b.offset, b.offset) * J.transpose();
+      const double shift = Dot(UnitVector(line(1)), b.anchor);
+      f.extent_min += shift;
+      f.extent_max += shift;
+    } else {
+      f.params = filter.mean().segment<3>(b.offset);
+      f.covariance = filter.covariance().block<3, 3>(b.offset, b.offset);
+    }
     out.push_back(f);
   }
   return out;

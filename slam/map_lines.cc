@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/angle.h"
+#include "slam/wall_model.h"
 
 namespace irslam::slam {
 
@@ -13,13 +14,14 @@ std::vector<CornerSegment> SegmentsOf(const StateBlock& b) {
 
 MapLine MapLineOf(const EkfSlam& f, const StateBlock& b, CornerSegment segment) {
   if (b.kind == StateKind::kWall) {
-    const Eigen::Vector2d l = f.mean().segment<2>(b.offset);
-    const Vec2 u = UnitVector(l(1)), foot = l(0) * Perp(u);
+    const Eigen::Vector2d anchored = f.mean().segment<2>(b.offset);
+    const Eigen::Vector2d l = WallAboutOrigin(anchored, b.anchor);
+    const Vec2 u = UnitVector(l(1)), foot = b.anchor + anchored(0) * Perp(u);
     MapLine line;
     line.block = &b;
     line.segment = CornerSegment::kA;
     line.wall = l;
-    line.J.leftCols<2>().setIdentity();
+    line.J.leftCols<2>() = WallAboutOriginJacobian(l(1), b.anchor);
     line.a = foot + b.extent_min_m * u;
     line.b = foot + b.extent_max_m * u;
     line.direction_rad = l(1);
@@ -43,7 +45,7 @@ MapLine MapLineOf(const EkfSlam& f, const StateBlock& b, CornerSegment segment) 
 }
 
 Eigen::Vector2d LineParams(const EkfSlam& f, const StateBlock& b, CornerSegment segment) {
-  if (b.kind == StateKind::kWall) return f.mean().segment<2>(b.offset);
+  if (b.kind == StateKind::kWall) return WallAboutOrigin(f.mean().segment<2>(b.offset), b.anchor);
   return CornerSegmentWall(f.mean().segment<3>(b.offset), CornerTypeOf(b.kind), segment);
 }
 

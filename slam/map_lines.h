@@ -3,7 +3,8 @@
 // its Jacobian with respect to the feature's state — the common view that association,
 // corner initialisation, loop closure on lines and map output take of walls and corners.
 //
-// For a corner segment on the line of direction δ = φ_c + const through c, r = n(δ)·c:
+// A wall's state is anchored (ekf_slam.h): its line is WallAboutOrigin of it, J the Jacobian
+// of that. For a corner segment on the line of direction δ = φ_c + const through c, r = n(δ)·c:
 //   ∂r/∂(x_c, y_c) = n(δ),  ∂r/∂φ_c = −u(δ)·c,  ∂δ/∂φ_c = 1.
 #pragma once
 

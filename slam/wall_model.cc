@@ -2,10 +2,32 @@
 
 #include <cmath>
 
+#include "core/vec2.h"
+
 namespace irslam::slam {
 
 double WallSignedDistance(const Eigen::Vector2d& wall, Vec2 p) {
   return -std::sin(wall(1)) * p.x + std::cos(wall(1)) * p.y - wall(0);
+}
+
+Eigen::Vector2d WallAboutOrigin(const Eigen::Vector2d& anchored, Vec2 anchor) {
+  return {anchored(0) + Dot(Perp(UnitVector(anchored(1))), anchor), anchored(1)};
+}
+
+Eigen::Matrix2d WallAboutOriginJacobian(double phi_rad, Vec2 anchor) {
+  Eigen::Matrix2d J;
+  J << 1.0, -Dot(UnitVector(phi_rad), anchor), 0.0, 1.0;
+  return J;
+}
+
+Eigen::Vector2d WallAboutAnchor(const Eigen::Vector2d& line, Vec2 anchor) {
+  return {line(0) - Dot(Perp(UnitVector(line(1))), anchor), line(1)};
+}
+
+Eigen::Matrix2d WallAboutAnchorJacobian(double phi_rad, Vec2 anchor) {
+  Eigen::Matrix2d J;
+  J << 1.0, Dot(UnitVector(phi_rad), anchor), 0.0, 1.0;
+  return J;
 }
 
 RangePrediction PredictWallRange(const Eigen::Vector3d& pose, const Eigen::Vector2d& wall,

@@ -24,4 +24,14 @@ RangePrediction PredictWallRange(const Eigen::Vector3d& pose, const Eigen::Vecto
 // Signed distance of a point from the wall line, positive on the free side: n·p − r_w.
 double WallSignedDistance(const Eigen::Vector2d& wall, Vec2 p);
 
+// A wall anchored at a point a (the filter's wall state, ekf_slam.h): (d, φ) of the line
+// {p : n(φ)·(p − a) = d}. The same line about the origin has r = d + n(φ)·a, so
+//   ∂(r, φ)/∂(d, φ) = [[1, −u(φ)·a], [0, 1]],   ∂(d, φ)/∂(r, φ) = [[1, u(φ)·a], [0, 1]].
+// Under a global translation t and rotation δψ about the origin (FEJ nullspace, SPEC §5.4)
+// with the anchor fixed: δd = n(φ)·t + (u(φ)·a) δψ, δφ = δψ.
+Eigen::Vector2d WallAboutOrigin(const Eigen::Vector2d& anchored, Vec2 anchor);
+Eigen::Matrix2d WallAboutOriginJacobian(double phi_rad, Vec2 anchor);
+Eigen::Vector2d WallAboutAnchor(const Eigen::Vector2d& line, Vec2 anchor);
+Eigen::Matrix2d WallAboutAnchorJacobian(double phi_rad, Vec2 anchor);
+
 }  // namespace irslam::slam

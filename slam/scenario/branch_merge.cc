@@ -6,6 +6,7 @@
 
 #include "core/angle.h"
 #include "slam/map_lines.h"
+#include "slam/wall_model.h"
 
 namespace irslam::slam::scenario {
 
@@ -14,6 +15,7 @@ namespace {
 struct FeatureView {
   StateKind kind;
   int offset, dim;
+  Vec2 anchor;  // walls
 };
 
 double MahalanobisOfDifference(const Eigen::VectorXd& d, const Eigen::MatrixXd& P) {
@@ -30,10 +32,10 @@ bool MapsAgree(const ScenarioBranch& a, const ScenarioBranch& b, const ScenarioO
   if (MahalanobisOfDifference(dpose, fa.pose_covariance()) > o.merge_pose_chi2) return false;
   std::vector<FeatureView> va, vb;
   for (const StateBlock& s : fa.blocks()) {
-    if (IsMapFeature(s)) va.push_back({s.kind, s.offset, s.dim});
+    if (IsMapFeature(s)) va.push_back({s.kind, s.offset, s.dim, s.anchor});
   }
   for (const StateBlock& s : fb.blocks()) {
-    if (IsMapFeature(s)) vb.push_back({s.kind, s.offset, s.dim});
+    if (IsMapFeature(s)) vb.push_back({s.kind, s.offset, s.dim, s.anchor});
   }
   if (va.size() != vb.size()) return false;
   std::vector<bool> used(vb.size(), false);
@@ -41,7 +43,11 @@ bool MapsAgree(const ScenarioBranch& a, const ScenarioBranch& b, const ScenarioO
     bool matched = false;
     for (std::size_t j = 0; j < vb.size() && !matched; ++j) {
       if (used[j] || vb[j].kind != x.kind) continue;
-      Eigen::VectorXd d = fa.mean().segment(x.offset, x.dim) - fb.mean().segment(vb[j].offset, x.dim);
+      Eigen::VectorXd other = fb.mean().segment(vb[j].offset, x.dim);
+      if (x.kind == StateKind::kWall) {  // b's wall about a's anchor
+        other.head<2>() = WallAboutAnchor(WallAboutOrigin(other.head<2>(), vb[j].anchor), x.anchor);
+      }
+      Eigen::VectorXd d = fa.mean().segment(x.offset, x.dim) - other;
       d(x.dim - 1) = WrapAngle(d(x.dim - 1));
       const double gate = x.kind == StateKind::kWall ? o.merge_wall_chi2 : o.merge_corner_chi2;
       const Eigen::MatrixXd P = fa.covariance().block(x.offset, x.offset, x.dim, x.dim);

@@ -76,8 +76,9 @@ std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int
     if (b.kind == StateKind::kWall) {
       // The corner ends W where W's direction leads (W comes in) when the robot heads along W.
       const bool at_max_end = std::cos(pose(2) - m.wall(1)) > 0.0;
-      lines.push_back({m.wall, at_max_end, at_max_end ? b.extent_max_m : b.extent_min_m, b.id,
-                       false, CornerSegment::kA});
+      const Vec2 u = UnitVector(m.wall(1));
+      lines.push_back({m.wall, at_max_end, Dot(u, at_max_end ? m.b : m.a), b.id, false,
+                       CornerSegment::kA});
     } else if (o.chain_corners && !branch.closed_segments.contains({b.id, m.segment})) {
       // The segment runs from c along d; the robot must head along d, to its open end.
       if (std::cos(pose(2) - m.direction_rad) <= 0.0) continue;

@@ -151,8 +151,9 @@ Eigen::MatrixXd Nullspace(const EkfSlam& f, const Eigen::Vector3d& pose,
   for (std::size_t i = 0; i < f.blocks().size(); ++i) {
     const StateBlock& b = f.blocks()[i];
     const Eigen::Vector3d& v = features[i];
-    if (b.kind == StateKind::kWall) {
-      N.block<2, 3>(b.offset, 0) << -std::sin(v(1)), std::cos(v(1)), 0, 0, 0, 1;
+    if (b.kind == StateKind::kWall) {  // anchored (d, φ): δd = n·t + (u·a) δψ
+      const Vec2 u = UnitVector(v(1));
+      N.block<2, 3>(b.offset, 0) << -u.y, u.x, Dot(u, b.anchor), 0, 0, 1;
     } else {
       N.block<3, 3>(b.offset, 0) << 1, 0, -v(1), 0, 1, v(0), 0, 0, 1;
     }
