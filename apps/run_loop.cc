@@ -1,5 +1,6 @@
 #include "apps/run_loop.h"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <cmath>
@@ -125,6 +126,8 @@ RunResult Run(const worlds::World& world, const RunConfig& config, const StepObs
   result.corner_seen.assign(true_map.corners.size(), false);
   // Per corner: hit near the vertex on wall_in (bit 0) and on wall_out (bit 1).
   std::vector<int> corner_hits(true_map.corners.size(), 0);
+  // Per wall: where along it the beams hit.
+  std::vector<std::vector<double>> wall_hits(true_map.walls.size());
 
   const double frame_dt_s = 1.0 / world.robot.encoder_rate_hz;
   const auto num_frames = static_cast<std::int64_t>(std::llround(config.duration_s / frame_dt_s));
@@ -150,6 +153,9 @@ RunResult Run(const worlds::World& world, const RunConfig& config, const StepObs
         labels[i].true_wall = beam.true_wall;
         if (beam.true_wall < 0) continue;
         result.wall_seen[beam.true_wall] = true;
+        const worlds::TrueWall& hit_wall = true_map.walls[beam.true_wall];
+        wall_hits[beam.true_wall].push_back(
+            Dot((hit_wall.b - hit_wall.a) / hit_wall.length_m(), beam.point - hit_wall.a));
         for (std::size_t c = 0; c < true_map.corners.size(); ++c) {
           const worlds::TrueCorner& corner = true_map.corners[c];
           if (Distance(corner.p, beam.point) > kCornerSeenRadius_m) continue;
@@ -186,6 +192,20 @@ RunResult Run(const worlds::World& world, const RunConfig& config, const StepObs
   }
 
   for (std::size_t c = 0; c < corner_hits.size(); ++c) result.corner_seen[c] = corner_hits[c] == 3;
+  result.wall_seen_intervals.resize(wall_hits.size());
+  for (std::size_t w = 0; w < wall_hits.size(); ++w) {
+    std::vector<double>& hits = wall_hits[w];
+    std::sort(hits.begin(), hits.end());
+    auto& intervals = result.wall_seen_intervals[w];
+    for (double t : hits) {
+      const double lo = t - kSeenHalfWidth_m, hi = t + kSeenHalfWidth_m;
+      if (!intervals.empty() && lo <= intervals.back().second) {
+        intervals.back().second = std::max(intervals.back().second, hi);
+      } else {
+        intervals.push_back({lo, hi});
+      }
+    }
+  }
   if (estimator) {
     result.map = estimator->map();
     result.counters = estimator->counters();

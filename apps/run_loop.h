@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/pose2.h"
@@ -123,6 +124,9 @@ struct RunResult {
   std::vector<StepRecord> steps;
   std::vector<slam::MapFeature> map;  // the estimator's final map (empty for "none")
   std::vector<bool> wall_seen;        // per true wall: hit by a valid beam
+  // Per true wall: where valid beams hit it, as sorted disjoint intervals [t0, t1] (metres
+  // along the wall from its start; each hit widened by kSeenHalfWidth_m).
+  std::vector<std::vector<std::pair<double, double>>> wall_seen_intervals;
   std::vector<bool> corner_seen;      // per true corner
   std::int64_t physics_steps{0};
   double wall_time_s{0.0};
@@ -154,6 +158,10 @@ struct RunPlugins {
   // the metrics and pictures.
   std::function<std::unique_ptr<slam::Estimator>(const slam::EstimatorDef& def)> estimator;
 };
+
+// Half the width of wall a beam's hit counts as seen (the spot's width at mid range plus a
+// margin): the seen length the map's recall is measured against (slam/map_evaluation.h).
+inline constexpr double kSeenHalfWidth_m = 0.05;
 
 // Runs `config` in `world`. `progress` gets the completed fraction now and then.
 RunResult Run(const worlds::World& world, const RunConfig& config,

@@ -71,12 +71,16 @@ AssociationConfusion ScoreDecisions(const RunResult& result, const worlds::TrueM
 
 }  // namespace
 
-slam::TrueMapRef MakeTrueMapRef(const worlds::TrueMap& map, const std::vector<bool>& wall_seen,
-                                const std::vector<bool>& corner_seen) {
+slam::TrueMapRef MakeTrueMapRef(
+    const worlds::TrueMap& map, const std::vector<bool>& wall_seen,
+    const std::vector<bool>& corner_seen,
+    const std::vector<std::vector<std::pair<double, double>>>& wall_seen_intervals) {
   slam::TrueMapRef ref;
   for (std::size_t i = 0; i < map.walls.size(); ++i) {
     const worlds::TrueWall& w = map.walls[i];
-    ref.walls.push_back({w.a, w.b, w.phi_rad, w.r_m, i < wall_seen.size() && wall_seen[i]});
+    ref.walls.push_back({w.a, w.b, w.phi_rad, w.r_m, i < wall_seen.size() && wall_seen[i],
+                         i < wall_seen_intervals.size() ? wall_seen_intervals[i]
+                                                        : std::vector<std::pair<double, double>>{}});
   }
   for (std::size_t i = 0; i < map.corners.size(); ++i) {
     const worlds::TrueCorner& c = map.corners[i];
@@ -122,7 +126,8 @@ RunMetrics ComputeMetrics(const worlds::World& world, const worlds::TrueMap& tru
     m.association = result.estimator_plugged ? "own" : std::string(Name(config.association));
     m.hypotheses_max = result.hypotheses_max;
     m.map = slam::EvaluateMap(result.map,
-                              MakeTrueMapRef(true_map, result.wall_seen, result.corner_seen));
+                              MakeTrueMapRef(true_map, result.wall_seen, result.corner_seen,
+                                             result.wall_seen_intervals));
     m.counters = result.counters;
     if (!result.estimator_plugged && config.association == AssociationKind::kScenario) {
       m.confusion = ScoreDecisions(result, true_map);

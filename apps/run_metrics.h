@@ -52,8 +52,10 @@ struct RunMetrics {
 inline constexpr double kAneesSkip_s = 0.0;
 
 // The plain true map the evaluation compares against, with the run's seen flags.
-slam::TrueMapRef MakeTrueMapRef(const worlds::TrueMap& map, const std::vector<bool>& wall_seen,
-                                const std::vector<bool>& corner_seen);
+slam::TrueMapRef MakeTrueMapRef(
+    const worlds::TrueMap& map, const std::vector<bool>& wall_seen,
+    const std::vector<bool>& corner_seen,
+    const std::vector<std::vector<std::pair<double, double>>>& wall_seen_intervals = {});
 
 RunMetrics ComputeMetrics(const worlds::World& world, const worlds::TrueMap& true_map,
                           const RunConfig& config, const RunResult& result);

@@ -1,5 +1,7 @@
 #include "apps/run_outputs.h"
 
+#include "slam/chi_square.h"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -7,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/angle.h"
+#include "slam/chi_square.h"
 
 namespace irslam::app {
 namespace {
@@ -32,6 +35,7 @@ ordered_json TrajectoryJson(const slam::TrajectoryMetrics& t) {
   j["anees_position"] = Round(t.mean_nees_position);
   j["anees_heading"] = Round(t.mean_nees_heading);
   j["nees_steps"] = t.nees_steps;
+  j["nees_steps_excluded"] = t.nees_steps_excluded;  // covariance not positive definite
   return j;
 }
 
@@ -94,19 +98,44 @@ std::string MetricsToJson(const RunMetrics& m) {
     map["wall_offset_rmse_m"] = Round(mm.wall_offset_rmse_m);
     map["wall_angle_max_rad"] = Round(mm.wall_angle_max_rad);
     map["wall_offset_max_m"] = Round(mm.wall_offset_max_m);
+    // By length over every mapped line, corner segments included (SPEC §6).
+    map["lines_mapped"] = mm.lines_mapped;
+    map["lines_spurious"] = mm.lines_spurious;
+    map["lines_duplicate"] = mm.lines_duplicate;
+    map["mapped_length_m"] = Round(mm.mapped_length_m);
+    map["phantom_length_m"] = Round(mm.phantom_length_m);
+    map["duplicate_length_m"] = Round(mm.duplicate_length_m);
+    map["seen_wall_length_m"] = Round(mm.seen_wall_length_m);
+    map["line_precision"] = Round(mm.line_precision);
+    map["line_recall"] = Round(mm.line_recall);
     map["corners_true"] = m.corners_true;
     map["corners_seen"] = mm.corners_seen;
+    map["corners_seen_other"] = mm.corners_seen_other;
+    map["corners_matched"] = mm.corners_matched;
     map["corners_found"] = mm.corners_found;
+    map["corners_wrong"] = mm.corners_wrong;
     map["corners_missed"] = mm.corners_missed;
     map["corners_type_correct"] = mm.corners_type_correct;
     map["corners_spurious"] = mm.corners_spurious;
+    map["corners_at_non_right_vertex"] = mm.corners_at_non_right_vertex;
+    map["corners_duplicate"] = mm.corners_duplicate;
     map["corner_position_rmse_m"] = Round(mm.corner_position_rmse_m);
+    map["corner_angle_rmse_rad"] = Round(mm.corner_angle_rmse_rad);
+    map["corner_angle_max_rad"] = Round(mm.corner_angle_max_rad);
     out["map"] = map;
     const slam::EstimatorCounters& c = m.counters;
     out["beams"] = {{"used", c.beams_used},         {"gated_out", c.beams_gated_out},
                     {"invalid", c.beams_invalid},   {"unlabelled", c.beams_unlabelled},
                     {"for_init", c.beams_for_init}, {"walls_initialised", c.walls_initialised},
                     {"corners_initialised", c.corners_initialised}};
+    // Time-averaged NIS of the used beams, each alone (SPEC §6), with the two-sided 95 %
+    // band of χ²_n / n for that many beams.
+    if (c.nis_beams > 0) {
+      const slam::ChiSquareBand band = slam::AverageNeesBand(c.nis_beams, 1);
+      out["nis"] = {{"mean", Round(c.nis_sum / c.nis_beams)},
+                    {"beams", c.nis_beams},
+                    {"band", {Round(band.lower), Round(band.upper)}}};
+    }
     if (m.confusion) {
       const AssociationConfusion& a = *m.confusion;
       out["association_confusion"] = {

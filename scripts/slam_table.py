@@ -13,8 +13,8 @@ apartment table comes from
 
 Bounds (issue 10, per run; the medians are the issue's own targets, printed at the end):
   ATE ≤ 10 cm and not worse than dead reckoning; ANEES ≤ 15; line recall ≥ 0.85;
-  line precision ≥ 0.95; corners found ≥ 75 % of seen; corner type and orientation right
-  ≥ 95 % of found.
+  line precision ≥ 0.95; corners found (position, type and orientation) ≥ 75 % of the seen
+  right-angle corners; found ≥ 95 % of the corner estimates paired with a vertex.
 
 Usage: slam_table.py [--irslam build/apps/irslam] [--worlds DIR|W.json,...] [--seeds 1-5]
                      [--duration 600] [--jobs 2] [--estimator fej] [--out DIR] [--json FILE]
@@ -76,8 +76,8 @@ def row_of(metrics):
     s = metrics["slam"]
     m = s["map"]
     seen_c = m.get("corners_seen", 0)
-    found_c = m.get("corners_found", 0)
-    right_c = m.get("corners_right", m.get("corners_type_correct", 0))
+    matched_c = m.get("corners_matched", m.get("corners_found", 0))
+    found_c = m.get("corners_found", 0)  # position, type and orientation right
     return {
         "ate_cm": 100 * s["ate_rmse_m"],
         "dr_cm": 100 * metrics["odometry"]["ate_rmse_m"],
@@ -89,7 +89,9 @@ def row_of(metrics):
         "walls_seen": m.get("walls_seen", 0),
         "corners_found": found_c,
         "corners_seen": seen_c,
-        "corners_right": right_c,
+        "corners_matched": matched_c,
+        "corners_spurious": m.get("corners_spurious", 0),
+        "nis": s.get("nis", {}).get("mean", float("nan")),
         "coverage": metrics.get("floor_coverage_fraction", float("nan")),
     }
 
@@ -97,7 +99,7 @@ def row_of(metrics):
 def meets(r):
     """Which per-run bounds hold (issue 10)."""
     corner_recall = r["corners_found"] / r["corners_seen"] if r["corners_seen"] else 1.0
-    corner_right = r["corners_right"] / r["corners_found"] if r["corners_found"] else 1.0
+    corner_right = r["corners_found"] / r["corners_matched"] if r["corners_matched"] else 1.0
     return {
         "ate": r["ate_cm"] <= 10.0 and r["ate_cm"] <= r["dr_cm"],
         "anees": r["anees"] <= 15.0,
@@ -201,7 +203,7 @@ def main():
         alo, ahi = span([r["anees"] for r in rows])
         cf = sum(r["corners_found"] for r in rows)
         cs = sum(r["corners_seen"] for r in rows)
-        cr = sum(r["corners_right"] for r in rows)
+        cm = sum(r["corners_matched"] for r in rows)
         print(f"{os.path.basename(w)[:-5]:28s} {med([r['ate_cm'] for r in rows]):5.1f} "
               f"({lo:4.1f}-{hi:5.1f}) "
               f"{med([r['ate_cm'] for r in orac]) if orac else float('nan'):8.1f} "
@@ -209,7 +211,7 @@ def main():
               f"{med([r['anees'] for r in rows]):5.1f} ({alo:3.1f}-{ahi:4.0f}) "
               f"{med([r['recall'] for r in rows]):6.2f} {med([r['precision'] for r in rows]):5.2f} "
               f"{med([r['phantom_m'] for r in rows]):7.2f} {cf:3d}/{cs:<4d} "
-              f"{(cr / cf if cf else float('nan')):5.2f} {ok:3d}/{len(rows):<3d}")
+              f"{(cf / cm if cm else float('nan')):5.2f} {ok:3d}/{len(rows):<3d}")
     n = len(all_rows)
     ate = [r["ate_cm"] for r in all_rows]
     print(f"\nall {n} runs: {main_association} ATE median {med(ate):.2f} cm, "
@@ -221,12 +223,13 @@ def main():
           f"{sum(r['anees'] > 15 for r in all_rows)} runs above 15")
     cf = sum(r["corners_found"] for r in all_rows)
     cs = sum(r["corners_seen"] for r in all_rows)
-    cr = sum(r["corners_right"] for r in all_rows)
+    cm = sum(r["corners_matched"] for r in all_rows)
     print(f"line recall median {med([r['recall'] for r in all_rows]):.3f}, line precision median "
           f"{med([r['precision'] for r in all_rows]):.3f}, phantom median "
-          f"{med([r['phantom_m'] for r in all_rows]):.2f} m; corners found {cf}/{cs} "
+          f"{med([r['phantom_m'] for r in all_rows]):.2f} m; corners found {cf}/{cs} seen "
           f"({100 * cf / cs if cs else float('nan'):.0f} %), type and orientation right "
-          f"{cr}/{cf} ({100 * cr / cf if cf else float('nan'):.0f} %)")
+          f"{cf}/{cm} matched ({100 * cf / cm if cm else float('nan'):.0f} %); NIS median "
+          f"{med([r['nis'] for r in all_rows]):.2f}")
     print("runs meeting each bound: " +
           ", ".join(f"{k} {v}/{n}" for k, v in bound_counts.items()) +
           f"; all bounds {passes_all}/{n}")

@@ -33,7 +33,10 @@ struct EstimatorCounters {
   int beams_for_init{0};        // collected for delayed initialisation
   int walls_initialised{0};
   int corners_initialised{0};
-  double nis_sum{0.0};          // Σ ν²/S of the used beams (time-averaged NIS = nis_sum / beams_used)
+  // Σ ν²/S of each used beam alone (scalar NIS, SPEC §6) and how many: the time-averaged
+  // NIS nis_sum / nis_beams of a consistent filter stays near 1.
+  double nis_sum{0.0};
+  int nis_beams{0};
 };
 
 class Estimator {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "core/angle.h"
 #include "slam/corner_model.h"
@@ -42,6 +44,204 @@ std::vector<LineEstimate> Lines(const std::vector<MapFeature>& features) {
     }
   }
   return lines;
+}
+
+
+// The part of [lo, hi] covered by the union of `intervals` (each [a, b]).
+double CoveredLength(std::vector<std::pair<double, double>> intervals, double lo, double hi) {
+  std::sort(intervals.begin(), intervals.end());
+  double covered = 0.0, end = lo;
+  for (auto [a, b] : intervals) {
+    a = std::max(a, end);
+    b = std::min(b, hi);
+    if (b > a) {
+      covered += b - a;
+      end = b;
+    }
+  }
+  return covered;
+}
+
+// Length of the intersection of two sorted disjoint interval lists.
+double OverlapLength(const std::vector<std::pair<double, double>>& x,
+                     const std::vector<std::pair<double, double>>& y) {
+  double total = 0.0;
+  for (const auto& [a0, a1] : x) {
+    for (const auto& [b0, b1] : y) total += std::max(0.0, std::min(a1, b1) - std::max(a0, b0));
+  }
+  return total;
+}
+
+// Sorted, disjoint union of intervals.
+std::vector<std::pair<double, double>> Union(std::vector<std::pair<double, double>> v) {
+  std::sort(v.begin(), v.end());
+  std::vector<std::pair<double, double>> out;
+  for (const auto& iv : v) {
+    if (!out.empty() && iv.first <= out.back().second + 1e-9) {
+      out.back().second = std::max(out.back().second, iv.second);
+    } else {
+      out.push_back(iv);
+    }
+  }
+  return out;
+}
+
+// The seen part of a true wall, as intervals along a → b.
+std::vector<std::pair<double, double>> SeenIntervals(const TrueMapRef::Wall& w) {
+  if (!w.seen) return {};
+  if (w.seen_intervals.empty()) return {{0.0, Distance(w.a, w.b)}};
+  return Union(w.seen_intervals);
+}
+
+// Lines by length (see the header): pieces, precision, recall, phantom length, duplicates.
+void EvaluateLines(const std::vector<MapFeature>& features, const TrueMapRef& truth,
+                   const MapMatchOptions& o, MapMetrics& m) {
+  const int true_walls = static_cast<int>(truth.walls.size());
+  const std::vector<LineEstimate> lines = Lines(features);
+  // Per true wall, per line: the intervals along the true wall its right pieces cover.
+  std::vector<std::vector<std::vector<std::pair<double, double>>>> cover(
+      true_walls, std::vector<std::vector<std::pair<double, double>>>(lines.size()));
+  for (std::size_t li = 0; li < lines.size(); ++li) {
+    const LineEstimate& line = lines[li];
+    const double length = std::max(0.0, line.s_max - line.s_min);
+    ++m.lines_mapped;
+    m.mapped_length_m += length;
+    if (length <= 0.0) continue;
+    const int pieces = std::max(1, static_cast<int>(std::ceil(length / o.piece_m)));
+    const double piece = length / pieces;
+    const Vec2 u = UnitVector(line.phi), n = Perp(u);
+    double right = 0.0;
+    for (int k = 0; k < pieces; ++k) {
+      const Vec2 p = line.r * n + (line.s_min + (k + 0.5) * piece) * u;
+      int best = -1;
+      double best_d = o.line_offset_m, best_t = 0.0;
+      for (int t = 0; t < true_walls; ++t) {
+        const TrueMapRef::Wall& w = truth.walls[t];
+        if (std::abs(WrapAngle(line.phi - w.phi_rad)) > o.line_angle_rad) continue;
+        const double len = Distance(w.a, w.b);
+        if (len <= 0.0) continue;
+        const Vec2 dir = (w.b - w.a) / len;
+        const double along = std::clamp(Dot(dir, p - w.a), 0.0, len);
+        const double d = Distance(p, w.a + along * dir);
+        if (d <= best_d) {
+          best_d = d;
+          best = t;
+          best_t = Dot(dir, p - w.a);
+        }
+      }
+      if (best < 0) continue;
+      right += piece;
+      cover[best][li].push_back({best_t - 0.5 * piece, best_t + 0.5 * piece});
+    }
+    m.right_length_m += right;
+    if (right < 0.5 * length) ++m.lines_spurious;
+  }
+  m.phantom_length_m = std::max(0.0, m.mapped_length_m - m.right_length_m);
+  m.line_precision = m.mapped_length_m > 0.0 ? m.right_length_m / m.mapped_length_m : 1.0;
+
+  std::vector<bool> duplicate(lines.size(), false);
+  for (int t = 0; t < true_walls; ++t) {
+    const TrueMapRef::Wall& w = truth.walls[t];
+    const double len = Distance(w.a, w.b);
+    std::vector<std::pair<double, double>> all;
+    std::vector<std::vector<std::pair<double, double>>> per_line(lines.size());
+    double summed = 0.0;
+    for (std::size_t li = 0; li < lines.size(); ++li) {
+      if (cover[t][li].empty()) continue;
+      per_line[li] = Union(cover[t][li]);
+      for (const auto& iv : per_line[li]) {
+        all.push_back(iv);
+        summed += iv.second - iv.first;
+      }
+    }
+    const std::vector<std::pair<double, double>> covered = Union(all);
+    double covered_len = 0.0;
+    for (const auto& iv : covered) covered_len += iv.second - iv.first;
+    m.duplicate_length_m += std::max(0.0, summed - covered_len);
+    // A line covering ≥ duplicate_min_m of what an earlier line already covers duplicates it.
+    for (std::size_t li = 0; li < lines.size(); ++li) {
+      if (per_line[li].empty()) continue;
+      for (std::size_t lj = 0; lj < li; ++lj) {
+        if (per_line[lj].empty() || lines[lj].feature == lines[li].feature) continue;
+        if (OverlapLength(per_line[li], per_line[lj]) >= o.duplicate_min_m) duplicate[li] = true;
+      }
+    }
+    // Recall: the seen part of the wall covered by right pieces.
+    const std::vector<std::pair<double, double>> seen = SeenIntervals(w);
+    for (const auto& [s0, s1] : seen) {
+      const double lo = std::max(0.0, s0), hi = std::min(len, s1);
+      if (hi <= lo) continue;
+      m.seen_wall_length_m += hi - lo;
+      m.covered_wall_length_m += CoveredLength(covered, lo, hi);
+    }
+  }
+  for (bool d : duplicate) m.lines_duplicate += d;
+  m.line_recall =
+      m.seen_wall_length_m > 0.0 ? m.covered_wall_length_m / m.seen_wall_length_m : 0.0;
+}
+
+// Corners by position, type and orientation (see the header).
+void EvaluateCorners(const std::vector<MapFeature>& features, const TrueMapRef& truth,
+                     const MapMatchOptions& o, MapMetrics& m) {
+  const int true_corners = static_cast<int>(truth.corners.size());
+  for (const TrueMapRef::Corner& c : truth.corners) {
+    if (!c.seen) continue;
+    ++(c.right_angle ? m.corners_seen : m.corners_seen_other);
+  }
+  // Pair every estimate with its nearest vertex; each vertex keeps its nearest estimate.
+  std::vector<int> best_estimate(true_corners, -1);
+  std::vector<double> best_distance(true_corners, std::numeric_limits<double>::infinity());
+  for (int i = 0; i < static_cast<int>(features.size()); ++i) {
+    const MapFeature& f = features[i];
+    if (f.type == MapFeature::Type::kWall) continue;
+    const Vec2 c{f.params(0), f.params(1)};
+    int nearest = -1;
+    double nearest_d = o.max_corner_distance_m;
+    for (int t = 0; t < true_corners; ++t) {
+      const double d = Distance(c, truth.corners[t].p);
+      if (d <= nearest_d) {
+        nearest_d = d;
+        nearest = t;
+      }
+    }
+    if (nearest < 0 || !truth.corners[nearest].right_angle) {
+      ++m.corners_spurious;
+      if (nearest >= 0) ++m.corners_at_non_right_vertex;
+      continue;
+    }
+    if (best_estimate[nearest] >= 0) {
+      ++m.corners_duplicate;
+      if (nearest_d >= best_distance[nearest]) continue;
+    }
+    best_estimate[nearest] = i;
+    best_distance[nearest] = nearest_d;
+  }
+  double position_sq = 0.0, angle_sq = 0.0;
+  for (int t = 0; t < true_corners; ++t) {
+    const TrueMapRef::Corner& c = truth.corners[t];
+    const int i = best_estimate[t];
+    if (i < 0) {
+      if (c.seen && c.right_angle) ++m.corners_missed;
+      continue;
+    }
+    if (!c.seen) continue;  // estimated where no beam showed the corner: not scored
+    ++m.corners_matched;
+    const MapFeature& f = features[i];
+    const bool type_right = (f.type == MapFeature::Type::kConcaveCorner) == c.concave;
+    const double angle = std::abs(WrapAngle(f.params(2) - c.phi_c_rad));
+    angle_sq += angle * angle;
+    m.corner_angle_max_rad = std::max(m.corner_angle_max_rad, angle);
+    m.corners_type_correct += type_right;
+    if (type_right && angle <= o.corner_angle_rad) {
+      ++m.corners_found;
+      position_sq += best_distance[t] * best_distance[t];
+    } else {
+      ++m.corners_wrong;
+      ++m.corners_missed;
+    }
+  }
+  if (m.corners_found > 0) m.corner_position_rmse_m = std::sqrt(position_sq / m.corners_found);
+  if (m.corners_matched > 0) m.corner_angle_rmse_rad = std::sqrt(angle_sq / m.corners_matched);
 }
 
 }  // namespace
@@ -112,45 +312,8 @@ MapMetrics EvaluateMap(const std::vector<MapFeature>& features, const TrueMapRef
     m.wall_offset_rmse_m = std::sqrt(offset_sq / m.walls_found);
   }
 
-  // Corners: each estimate to the nearest true corner within the radius.
-  const int true_corners = static_cast<int>(truth.corners.size());
-  std::vector<double> corner_best(true_corners, std::numeric_limits<double>::infinity());
-  std::vector<int> corner_match(true_corners, -1);
-  for (int i = 0; i < static_cast<int>(features.size()); ++i) {
-    const MapFeature& f = features[i];
-    if (f.type == MapFeature::Type::kWall) continue;
-    const Vec2 c{f.params(0), f.params(1)};
-    int best = -1;
-    double best_d = options.max_corner_distance_m;
-    for (int t = 0; t < true_corners; ++t) {
-      const double d = Distance(c, truth.corners[t].p);
-      if (d <= best_d) {
-        best_d = d;
-        best = t;
-      }
-    }
-    if (best < 0) {
-      ++m.corners_spurious;
-      continue;
-    }
-    if (best_d < corner_best[best]) {
-      corner_best[best] = best_d;
-      corner_match[best] = i;
-    }
-  }
-  double corner_sq = 0.0;
-  for (int t = 0; t < true_corners; ++t) {
-    if (truth.corners[t].seen) ++m.corners_seen;
-    if (corner_match[t] < 0) {
-      if (truth.corners[t].seen) ++m.corners_missed;
-      continue;
-    }
-    ++m.corners_found;
-    corner_sq += corner_best[t] * corner_best[t];
-    const bool concave = features[corner_match[t]].type == MapFeature::Type::kConcaveCorner;
-    if (concave == truth.corners[t].concave) ++m.corners_type_correct;
-  }
-  if (m.corners_found > 0) m.corner_position_rmse_m = std::sqrt(corner_sq / m.corners_found);
+  EvaluateLines(features, truth, options, m);
+  EvaluateCorners(features, truth, options, m);
   return m;
 }
 

@@ -62,6 +62,7 @@ void OracleEkf::Update(const std::vector<RangeReading>& scan,
     }
     accepted.push_back(obs);
     counters_.nis_sum += d2;
+    ++counters_.nis_beams;
   }
   if (!accepted.empty()) {
     filter_.ApplyUpdate(accepted);

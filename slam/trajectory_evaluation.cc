@@ -5,17 +5,30 @@
 #include <limits>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include "core/angle.h"
 
 namespace irslam::slam {
 
+bool IsPositiveDefinite(const Eigen::Matrix3d& P) {
+  if (!P.allFinite()) return false;
+  const Eigen::Vector3d d = P.diagonal();
+  if (!(d.array() > 0.0).all()) return false;
+  const Eigen::Vector3d s = d.cwiseSqrt().cwiseInverse();
+  const Eigen::Matrix3d C = s.asDiagonal() * P * s.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (C + C.transpose()),
+                                                           Eigen::EigenvaluesOnly);
+  return eig.info() == Eigen::Success && eig.eigenvalues()(0) > 1e-9;
+}
+
 PoseNees ComputePoseNees(const Pose2& truth, const Pose2& estimate, const Eigen::Matrix3d& P) {
   const Eigen::Vector3d e(truth.x - estimate.x, truth.y - estimate.y,
                           WrapAngle(truth.theta_rad - estimate.theta_rad));
   PoseNees out;
+  if (!IsPositiveDefinite(P)) return out;
   const Eigen::LLT<Eigen::Matrix3d> llt(P);
-  if (llt.info() != Eigen::Success || !(P(2, 2) > 0.0)) return out;
+  if (llt.info() != Eigen::Success) return out;
   const Eigen::LLT<Eigen::Matrix2d> llt2(P.topLeftCorner<2, 2>());
   if (llt2.info() != Eigen::Success) return out;
   out.pose = e.dot(llt.solve(e));
@@ -39,6 +52,8 @@ TrajectoryMetrics EvaluateTrajectory(std::span<const TrajectorySample> samples,
         m.mean_nees_position += nees.position;
         m.mean_nees_heading += nees.heading;
         ++m.nees_steps;
+      } else {
+        ++m.nees_steps_excluded;
       }
     }
   }

@@ -31,6 +31,12 @@ struct PoseNees {
   bool valid{false};     // false when the covariance is not positive definite
 };
 
+// True when P is symmetric positive definite in a sense that survives rounding: finite, and
+// its correlation matrix D^{-1/2} P D^{-1/2} has its smallest eigenvalue above 1e-9. The
+// first step's covariance (one encoder interval of noise: rank 2, 10⁻⁴⁴ m²) passes a plain
+// Cholesky but is singular; its NEES (8298 in one run) says nothing about the filter.
+bool IsPositiveDefinite(const Eigen::Matrix3d& P);
+
 PoseNees ComputePoseNees(const Pose2& truth, const Pose2& estimate, const Eigen::Matrix3d& P);
 
 struct TrajectoryMetrics {
@@ -40,11 +46,13 @@ struct TrajectoryMetrics {
   double rpe_translation_per_m{0.0};  // m of error per m travelled (RMS)
   double rpe_heading_rad_per_m{0.0};  // rad of error per m travelled (RMS)
   double distance_m{0.0};             // true travel
-  // Time averages of ε(k) over steps with time ≥ nees_start_time_s and a valid covariance.
+  // Time averages of ε(k) over steps with time ≥ nees_start_time_s and a positive definite
+  // covariance; the steps left out for their covariance are counted, never averaged in.
   double mean_nees_pose{0.0};
   double mean_nees_position{0.0};
   double mean_nees_heading{0.0};
   int nees_steps{0};
+  int nees_steps_excluded{0};
 };
 
 TrajectoryMetrics EvaluateTrajectory(std::span<const TrajectorySample> samples,

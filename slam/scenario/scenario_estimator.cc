@@ -261,6 +261,7 @@ EstimatorCounters ScenarioEstimator::counters() const {
     }
   }
   c.nis_sum = committed_nis_sum_ + best().nis_sum;
+  c.nis_beams = committed_nis_beams_ + best().nis_beams;
   c.walls_initialised = best().walls_initialised;
   c.corners_initialised = best().corners_initialised;
   return c;

@@ -47,5 +47,29 @@ TEST(TrajectoryEvaluationTest, NeesIsTheMahalanobisDistanceWithWrappedHeading) {
   EXPECT_FALSE(ComputePoseNees(truth, estimate, Eigen::Matrix3d::Zero()).valid);
 }
 
+// The first step's covariance (one interval of encoder noise) is rank 2 and 10⁻⁴⁴ m² in
+// size: a plain Cholesky may accept it, its NEES is meaningless. Such steps are left out of
+// every average and counted.
+TEST(TrajectoryEvaluationTest, StepsWithoutPositiveDefiniteCovarianceAreExcludedAndCounted) {
+  Eigen::Matrix3d singular;  // G Q Gᵀ of one interval: rank 2
+  const Eigen::Vector3d g1(1e-22, 0.0, 1e-6), g2(1e-22, 0.0, -1e-6);
+  singular = g1 * g1.transpose() + g2 * g2.transpose();
+  EXPECT_FALSE(IsPositiveDefinite(singular));
+  EXPECT_FALSE(IsPositiveDefinite(Eigen::Matrix3d::Zero()));
+  Eigen::Matrix3d nan = Eigen::Matrix3d::Identity();
+  nan(1, 1) = std::nan("");
+  EXPECT_FALSE(IsPositiveDefinite(nan));
+  const Eigen::Matrix3d P = Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal();
+  EXPECT_TRUE(IsPositiveDefinite(P));
+  std::vector<TrajectorySample> samples;
+  samples.push_back({0.0, Pose2{0.0, 0.0, 0.0}, Pose2{0.001, 0.0, 0.0}, singular});
+  samples.push_back({0.1, Pose2{0.0, 0.0, 0.0}, Pose2{0.01, 0.0, 0.0}, P});  // NEES 1
+  samples.push_back({0.2, Pose2{0.0, 0.0, 0.0}, Pose2{0.0, 0.02, 0.0}, P});  // NEES 4
+  const TrajectoryMetrics m = EvaluateTrajectory(samples);
+  EXPECT_EQ(m.nees_steps, 2);
+  EXPECT_EQ(m.nees_steps_excluded, 1);
+  EXPECT_NEAR(m.mean_nees_pose, 2.5, 1e-9);
+}
+
 }  // namespace
 }  // namespace irslam::slam
