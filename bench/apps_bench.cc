@@ -2,8 +2,13 @@
 // core (issue 3: the full loop must stay well above 1000× real time).
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <ctime>
+#include <filesystem>
 #include <string>
+#include <vector>
 
+#include "apps/commands.h"
 #include "apps/run_loop.h"
 #include "worlds/world_loader.h"
 
@@ -35,6 +40,86 @@ BENCHMARK_CAPTURE(BM_TenMinuteLoop, rectangle_fej_scenario, std::string("rectang
     ->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 BENCHMARK_CAPTURE(BM_TenMinuteLoop, l_room_fej_oracle, std::string("l_room"), std::string("fej"), std::string("oracle"))
     ->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Issue 14: the loop's real-time factor in the three largest shipped apartments against the
+// rectangle, measured in one run (interleaved: rectangle, apartment, apartment, apartment, per
+// iteration), in simulated seconds per CPU second of the loop's thread (less noisy than wall
+// time on a shared machine). Counters: each world's factor and `worst_over_rectangle`, the
+// smallest apartment/rectangle ratio (issue 14 wants ≥ 0.5, and ≥ 1500× for scenario).
+void BM_ApartmentsOverRectangle(benchmark::State& state, std::string association) {
+  const std::vector<std::string> names = {"rectangle", "apartments/r2v_07343bab_complex",
+                                          "apartments/r2v_04427c4f_complex",
+                                          "apartments/r2v_01d1a3c5_typical"};
+  std::vector<irslam::worlds::World> worlds;
+  for (const std::string& n : names) {
+    worlds.push_back(irslam::worlds::LoadWorld(std::string(IRSLAM_SOURCE_DIR) + "/worlds/" + n + ".json"));
+  }
+  irslam::app::RunConfig config;
+  config.duration_s = 600.0;
+  config.estimator = irslam::app::EstimatorKind::kFej;
+  config.association = irslam::app::ParseAssociationKind(association);
+  std::vector<double> cpu_s(names.size(), 0.0);
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < worlds.size(); ++k) {
+      const double t0 = ThreadCpuSeconds();
+      const irslam::app::RunResult result = irslam::app::Run(worlds[k], config);
+      benchmark::DoNotOptimize(result.steps.data());
+      cpu_s[k] += ThreadCpuSeconds() - t0;
+    }
+  }
+  const double simulated_s = config.duration_s * static_cast<double>(state.iterations());
+  double worst = 1e300;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const double rtf = simulated_s / cpu_s[k];
+    const std::string key = k == 0 ? "rectangle" : names[k].substr(names[k].find("r2v_") + 4, 8);
+    state.counters[key + "_rtf"] = rtf;
+    if (k > 0) worst = std::min(worst, cpu_s[0] / cpu_s[k]);
+  }
+  state.counters["worst_over_rectangle"] = worst;
+}
+BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, oracle, std::string("oracle"))
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, scenario, std::string("scenario"))
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+// Issue 14: `irslam mc` with 1 and with 2 threads on the same 20 runs (rectangle, fej, 120 s
+// each), one after the other in each iteration; wall time (what the user waits for).
+// `speedup` = time with 1 thread / time with 2 (issue 14 wants ≥ 1.8 on the two cores; it can
+// only reach that when nothing else runs on them: quote the load).
+void BM_McSpeedup(benchmark::State& state) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "irslam_mc_bench";
+  irslam::app::McOptions o;
+  o.run.world_path = std::string(IRSLAM_SOURCE_DIR) + "/worlds/rectangle.json";
+  o.run.config.duration_s = 120.0;
+  o.run.config.estimator = irslam::app::EstimatorKind::kFej;
+  o.run.overwrite = true;
+  o.run.quiet = true;
+  o.runs = 20;
+  o.estimators = {"fej"};
+  o.plots = false;
+  double wall[2] = {0.0, 0.0};
+  for (auto _ : state) {
+    for (int t = 1; t <= 2; ++t) {
+      o.threads = t;
+      o.run.out_dir = (dir / std::to_string(t)).string();
+      const auto t0 = std::chrono::steady_clock::now();
+      irslam::app::McCommand(o);
+      wall[t - 1] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["threads1_s"] = wall[0] / n;
+  state.counters["threads2_s"] = wall[1] / n;
+  state.counters["speedup"] = wall[0] / wall[1];
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_McSpeedup)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 

@@ -78,6 +78,10 @@ void BM_RunFrames(benchmark::State& state) {
   state.counters["cpu_ms_per_frame"] = 1e3 * (CpuSeconds() - cpu0) / n;
   state.counters["tiles_resolved_pct"] =
       100.0 * static_cast<double>(after.tiles_resolved - before.tiles_resolved) / n / after.tiles_per_frame;
+  state.counters["backgrounds_drawn_pct"] =
+      100.0 * static_cast<double>(after.backgrounds_drawn - before.backgrounds_drawn) / n;
+  state.counters["pixels_resolved_pct"] = 100.0 *
+      static_cast<double>(after.pixels_resolved - before.pixels_resolved) / n / (1280.0 * 720.0);
 }
 
 void BM_TenMinuteVideo(benchmark::State& state) {

@@ -204,6 +204,9 @@ struct Renderer::Impl {
   TileLists last_tiles, tiles;
   std::vector<std::pair<std::uint32_t, TriangleRef>> tile_pairs;  // scratch
   std::vector<Vertex> rect_vertices;                              // scratch
+  std::vector<std::uint32_t> common_prefix, common_suffix;       // scratch, per tile
+  std::vector<std::uint8_t> last_changed_lists;                   // scratch, per tile
+  std::vector<std::uint8_t> blocks;                               // scratch, per kBlock cell
   std::vector<std::uint8_t> needed;                               // scratch, per triangle
   std::vector<Vertex> part_vertices;                              // scratch
   std::vector<DrawBatch> part_batches;                            // scratch
@@ -437,26 +440,86 @@ struct Renderer::Impl {
   // Two triangles per rectangle covering the marked tiles (everything: null), uploaded to
   // the rects stream. The rectangles' edges lie on pixel edges, so they cover exactly the
   // tiles' samples.
+  void AddRect(const ClipRect& r) {
+    const float x0 = static_cast<float>(r.x0), x1 = static_cast<float>(r.x1);
+    const float y0 = static_cast<float>(r.y0), y1 = static_cast<float>(r.y1);
+    for (const auto& [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y0}, {x1, y1}, {x0, y1}}) {
+      rect_vertices.push_back({x, y, Rgba{}});
+    }
+  }
+  std::size_t RectArea(std::size_t first, std::size_t count) const {
+    double area = 0.0;
+    for (std::size_t i = first; i + 6 <= first + count; i += 6) {
+      area += (rect_vertices[i + 1].x - rect_vertices[i].x) * (rect_vertices[i + 2].y - rect_vertices[i].y);
+    }
+    return static_cast<std::size_t>(area);
+  }
   void UploadTileRects(const std::vector<std::uint8_t>* mask) {
     rect_vertices.clear();
-    auto add = [&](const ClipRect& r) {
-      const float x0 = static_cast<float>(r.x0), x1 = static_cast<float>(r.x1);
-      const float y0 = static_cast<float>(r.y0), y1 = static_cast<float>(r.y1);
-      for (const auto& [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y0}, {x1, y1}, {x0, y1}}) {
-        rect_vertices.push_back({x, y, Rgba{}});
-      }
-    };
     if (mask) {
-      ForEachRun(*mask, add);
+      ForEachRun(*mask, [&](const ClipRect& r) { AddRect(r); });
     } else {
-      add({0, 0, options.width_px, options.height_px});
+      AddRect({0, 0, options.width_px, options.height_px});
     }
     if (!rect_vertices.empty()) Upload(&rects, rect_vertices.data(), rect_vertices.size());
   }
 
-  // Resolves msaa_color into resolve_fbo in the rectangles last uploaded, one draw.
-  void ResolveRects() {
-    if (rect_vertices.empty()) return;
+  // The resolve of a masked frame, finer than its tiles: a changed tile's two triangle lists
+  // (ChangedTiles) are a common prefix P, a middle that differs (X in the last frame, Y in
+  // this one) and a common suffix S. A sample that no triangle of X or Y covers is covered by
+  // the same triangles of P and S in the same order on the same background in both frames, so
+  // it is drawn as it was; only the samples under X or Y can change. Only the kBlock × kBlock pixel blocks such triangles can touch (grown by kMargin)
+  // are resolved; the tiles whose background changed are resolved whole. Stencil fans write
+  // no colour (their covers do, and come after them), so they are left out. The rectangles
+  // are appended to rect_vertices after the tiles' (which the stencil mark uses) and uploaded.
+  static constexpr int kBlock = 4;
+  void AddResolveBlocks(const std::vector<std::uint8_t>& background_changed) {
+    const int tx = tiles_x(), w = options.width_px, h = options.height_px;
+    const int bx = (w + kBlock - 1) / kBlock, by = (h + kBlock - 1) / kBlock;
+    constexpr int kPer = kTile / kBlock;
+    static_assert(kTile % kBlock == 0);
+    blocks.assign(static_cast<std::size_t>(bx) * by, 0);
+    const std::vector<std::uint8_t>& tile_changed = last_changed_lists;
+    auto mark_tile = [&](int t) {
+      const int ta = t % tx, tb = t / tx;
+      for (int b = tb * kPer; b < std::min(by, (tb + 1) * kPer); ++b) {
+        std::fill(blocks.begin() + b * bx + ta * kPer, blocks.begin() + b * bx + std::min(bx, (ta + 1) * kPer), 1);
+      }
+    };
+    auto mark_triangles = [&](int t, const DrawList& list, const TileLists& lists) {
+      const int ta = t % tx, tb = t / tx;
+      const int a_lo = ta * kPer, a_hi = std::min(bx, (ta + 1) * kPer) - 1;
+      const int b_lo = tb * kPer, b_hi = std::min(by, (tb + 1) * kPer) - 1;
+      const std::vector<Vertex>& v = list.vertices();
+      for (std::uint32_t i = lists.offsets[t] + common_prefix[static_cast<std::size_t>(t)];
+           i < lists.offsets[t + 1] - common_suffix[static_cast<std::size_t>(t)]; ++i) {
+        const TriangleRef& ref = lists.refs[i];
+        if (ref.role == 1) continue;
+        ForEachCellSpan(&v[ref.vertex], kBlock, [&](int b, int a0, int a1) {
+          if (b < b_lo || b > b_hi) return;
+          a0 = std::max(a0, a_lo);
+          a1 = std::min(a1, a_hi);
+          if (a0 <= a1) std::fill(blocks.begin() + b * bx + a0, blocks.begin() + b * bx + a1 + 1, 1);
+        });
+      }
+    };
+    for (std::size_t t = 0; t < tile_changed.size(); ++t) {
+      const int ti = static_cast<int>(t);
+      if (!background_changed.empty() && background_changed[t]) {
+        mark_tile(ti);
+      } else if (tile_changed[t]) {
+        mark_triangles(ti, last_foreground_list, last_tiles);
+        mark_triangles(ti, foreground, tiles);
+      }
+    }
+    ForEachRunOfCells(blocks, kBlock, [&](const ClipRect& r) { AddRect(r); });
+    Upload(&rects, rect_vertices.data(), rect_vertices.size());
+  }
+
+  // Resolves msaa_color into resolve_fbo in rect_vertices[first, first + count), one draw.
+  void ResolveRects(std::size_t first, std::size_t count) {
+    if (count == 0) return;
+    stats.pixels_resolved += static_cast<std::int64_t>(RectArea(first, count));
     gl.BindVertexArray(rects.vao);
     gl.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
     gl.Disable(GL_BLEND);
@@ -465,7 +528,7 @@ struct Renderer::Impl {
                  static_cast<float>(options.height_px));
     gl.ActiveTexture(GL_TEXTURE0);
     gl.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, msaa_color);
-    gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(rect_vertices.size()));
+    gl.DrawArrays(GL_TRIANGLES, static_cast<GLint>(first), static_cast<GLsizei>(count));
     gl.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, 0);
     gl.UseProgram(program);
     gl.Enable(GL_BLEND);
@@ -483,14 +546,15 @@ struct Renderer::Impl {
       gl.ClearStencil(0);
       gl.Clear(GL_STENCIL_BUFFER_BIT);
     }
-    if (rect_vertices.empty()) return;
+    const std::size_t mark_vertices = rect_vertices.size();
+    if (mark_vertices == 0) return;
     gl.BindVertexArray(rects.vao);
     gl.Enable(GL_STENCIL_TEST);
     gl.StencilMask(kMarkBits);
     gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     gl.StencilFunc(GL_ALWAYS, frame_mark << 1, kMarkBits);
     gl.StencilOp(GL_REPLACE, GL_REPLACE, GL_REPLACE);
-    gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(rect_vertices.size()));
+    gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(mark_vertices));
     gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     gl.Disable(GL_STENCIL_TEST);
   }
@@ -521,19 +585,24 @@ struct Renderer::Impl {
   static constexpr float kMargin = 2.0f;
   template <typename Fn>
   void ForEachTileSpan(const Vertex* t, Fn fn) const {
-    const int tx = tiles_x(), ty = tiles_y();
+    ForEachCellSpan(t, kTile, fn);
+  }
+  // Same on a grid of `cell` × `cell` pixel cells.
+  template <typename Fn>
+  void ForEachCellSpan(const Vertex* t, int cell, Fn fn) const {
+    const int tx = (options.width_px + cell - 1) / cell, ty = (options.height_px + cell - 1) / cell;
     const float w = static_cast<float>(options.width_px), h = static_cast<float>(options.height_px);
     const float x0 = std::min({t[0].x, t[1].x, t[2].x}) - kMargin;
     const float x1 = std::max({t[0].x, t[1].x, t[2].x}) + kMargin;
     const float y0 = std::min({t[0].y, t[1].y, t[2].y}) - kMargin;
     const float y1 = std::max({t[0].y, t[1].y, t[2].y}) + kMargin;
     if (!(x1 >= 0 && y1 >= 0 && x0 <= w && y0 <= h)) return;  // also drops NaN
-    const int b0 = std::clamp(static_cast<int>(std::floor(y0 / kTile)), 0, ty - 1);
-    const int b1 = std::clamp(static_cast<int>(std::floor(y1 / kTile)), 0, ty - 1);
+    const int b0 = std::clamp(static_cast<int>(std::floor(y0 / cell)), 0, ty - 1);
+    const int b1 = std::clamp(static_cast<int>(std::floor(y1 / cell)), 0, ty - 1);
     for (int b = b0; b <= b1; ++b) {
       // The triangle within the band [lo, hi] of this tile row grown by the margin.
-      const float lo = static_cast<float>(b * kTile) - kMargin;
-      const float hi = static_cast<float>((b + 1) * kTile) + kMargin;
+      const float lo = static_cast<float>(b * cell) - kMargin;
+      const float hi = static_cast<float>((b + 1) * cell) + kMargin;
       float xa = std::numeric_limits<float>::infinity(), xb = -xa;
       for (int e = 0; e < 3; ++e) {
         const Vertex& p = t[e];
@@ -551,8 +620,8 @@ struct Renderer::Impl {
         }
       }
       if (!(xb >= xa)) continue;
-      fn(b, std::clamp(static_cast<int>(std::floor((xa - kMargin) / kTile)), 0, tx - 1),
-         std::clamp(static_cast<int>(std::floor((xb + kMargin) / kTile)), 0, tx - 1));
+      fn(b, std::clamp(static_cast<int>(std::floor((xa - kMargin) / cell)), 0, tx - 1),
+         std::clamp(static_cast<int>(std::floor((xb + kMargin) / cell)), 0, tx - 1));
     }
   }
 
@@ -640,8 +709,12 @@ struct Renderer::Impl {
   // every triangle, in order): elsewhere the two draw the same samples on the same
   // background.
   std::vector<std::uint8_t> ChangedTiles(const DrawList& la, const TileLists& ta,
-                                         const DrawList& lb, const TileLists& tb) const {
+                                         const DrawList& lb, const TileLists& tb,
+                                         std::vector<std::uint32_t>* prefix,
+                                         std::vector<std::uint32_t>* suffix) const {
     std::vector<std::uint8_t> mask = EmptyMask();
+    prefix->assign(mask.size(), 0);
+    suffix->assign(mask.size(), 0);
     const std::vector<Vertex>& va = la.vertices();
     const std::vector<Vertex>& vb = lb.vertices();
     const std::vector<DrawBatch>& ba = la.batches();
@@ -649,46 +722,76 @@ struct Renderer::Impl {
     for (std::size_t t = 0; t < mask.size(); ++t) {
       const std::uint32_t a0 = ta.offsets[t], a1 = ta.offsets[t + 1];
       const std::uint32_t b0 = tb.offsets[t], b1 = tb.offsets[t + 1];
-      bool same = a1 - a0 == b1 - b0;
-      for (std::uint32_t i = 0; same && i < a1 - a0; ++i) {
-        const TriangleRef& ra = ta.refs[a0 + i];
-        const TriangleRef& rb = tb.refs[b0 + i];
+      const std::uint32_t n = std::min(a1 - a0, b1 - b0);
+      auto same = [&](std::uint32_t ia, std::uint32_t ib) {
+        const TriangleRef& ra = ta.refs[ia];
+        const TriangleRef& rb = tb.refs[ib];
         const DrawBatch& x = ba[ra.batch];
         const DrawBatch& y = bb[rb.batch];
-        same = ra.role == rb.role && x.clipped == y.clipped && (!x.clipped || x.clip == y.clip) &&
+        return ra.role == rb.role && x.clipped == y.clipped && (!x.clipped || x.clip == y.clip) &&
                std::memcmp(&va[ra.vertex], &vb[rb.vertex], 3 * sizeof(Vertex)) == 0;
-      }
-      mask[t] = same ? 0 : 1;
+      };
+      std::uint32_t i = 0;
+      while (i < n && same(a0 + i, b0 + i)) ++i;
+      std::uint32_t k = 0;
+      while (i + k < n && same(a1 - 1 - k, b1 - 1 - k)) ++k;
+      mask[t] = i == n && a1 - a0 == b1 - b0 ? 0 : 1;
+      (*prefix)[t] = i;
+      (*suffix)[t] = k;
     }
     return mask;
   }
 
-  static bool SameRange(const DrawList& a, const DrawList& b, int first, int count) {
-    return count == 0 || std::memcmp(a.vertices().data() + first, b.vertices().data() + first,
-                                     static_cast<std::size_t>(count) * sizeof(Vertex)) == 0;
-  }
 
   // Tiles where drawing `a` and drawing `b` (each on a clear picture) can leave different
-  // samples: the batches up to the first that differs (its parameters or its vertices) are
-  // the same GL commands on the same vertices; every batch from there on, in either list,
-  // may draw anything within its footprint.
-  std::vector<std::uint8_t> DiffFootprint(const DrawList& a, const DrawList& b) const {
-    const std::vector<DrawBatch>& ba = a.batches();
-    const std::vector<DrawBatch>& bb = b.batches();
-    std::size_t k = 0;
-    while (k < ba.size() && k < bb.size() && ba[k] == bb[k] &&
-           SameRange(a, b, ba[k].first, ba[k].count) &&
-           SameRange(a, b, ba[k].cover_first, ba[k].cover_count)) {
-      ++k;
+  // samples. Each list is a sequence of triangles (kind, clip and vertices, in drawing order:
+  // a stencil fill's fan, then its cover); the two are a common prefix P, a middle that
+  // differs (X in `a`, Y in `b`) and a common suffix S. A sample no triangle of X or Y covers
+  // is drawn by the same triangles of P and S in the same order in both, so only the
+  // footprints of X and Y can differ. (Stencil fans are kept in X and Y: a fan that differs
+  // changes which samples its cover paints.)
+  struct FlatTriangle {
+    const Vertex* v;
+    const DrawBatch* batch;
+    std::uint8_t role;
+  };
+  std::vector<FlatTriangle> flat_a, flat_b;  // scratch
+  static void Flatten(const DrawList& list, std::vector<FlatTriangle>* out) {
+    out->clear();
+    const std::vector<Vertex>& v = list.vertices();
+    auto add = [&](const DrawBatch& b, std::uint8_t role, int first, int count) {
+      const std::size_t end = std::min(v.size(), static_cast<std::size_t>(first) + static_cast<std::size_t>(count));
+      for (std::size_t i = static_cast<std::size_t>(first); i + 3 <= end; i += 3) out->push_back({&v[i], &b, role});
+    };
+    for (const DrawBatch& b : list.batches()) {
+      if (b.kind == DrawBatch::Kind::kTriangles) {
+        add(b, 0, b.first, b.count);
+      } else {
+        add(b, 1, b.first, b.count);
+        add(b, 2, b.cover_first, b.cover_count);
+      }
     }
+  }
+  std::vector<std::uint8_t> DiffFootprint(const DrawList& a, const DrawList& b) {
+    Flatten(a, &flat_a);
+    Flatten(b, &flat_b);
+    auto same = [](const FlatTriangle& x, const FlatTriangle& y) {
+      return x.role == y.role && x.batch->kind == y.batch->kind && x.batch->clipped == y.batch->clipped &&
+             (!x.batch->clipped || x.batch->clip == y.batch->clip) &&
+             std::memcmp(x.v, y.v, 3 * sizeof(Vertex)) == 0;
+    };
+    const std::size_t na = flat_a.size(), nb = flat_b.size(), n = std::min(na, nb);
+    std::size_t p = 0;
+    while (p < n && same(flat_a[p], flat_b[p])) ++p;
+    std::size_t k = 0;
+    while (p + k < n && same(flat_a[na - 1 - k], flat_b[nb - 1 - k])) ++k;
     std::vector<std::uint8_t> mask = EmptyMask();
-    for (const auto& [list, batches] : {std::pair{&a, &ba}, std::pair{&b, &bb}}) {
-      for (std::size_t j = k; j < batches->size(); ++j) {
-        const DrawBatch& batch = (*batches)[j];
-        AddFootprint(*list, batch.first, batch.count, &mask);
-        if (batch.kind == DrawBatch::Kind::kStencilFill) {
-          AddFootprint(*list, batch.cover_first, batch.cover_count, &mask);
-        }
+    const int tx = tiles_x();
+    for (const auto& [flat, end] : {std::pair{&flat_a, na - k}, std::pair{&flat_b, nb - k}}) {
+      for (std::size_t i = p; i < end; ++i) {
+        ForEachTileSpan((*flat)[i].v, [&](int row, int a0, int a1) {
+          std::fill(mask.begin() + row * tx + a0, mask.begin() + row * tx + a1 + 1, 1);
+        });
       }
     }
     return mask;
@@ -706,13 +809,19 @@ struct Renderer::Impl {
   // tiles is one rectangle.
   template <typename Fn>
   void ForEachRun(const std::vector<std::uint8_t>& mask, Fn fn) const {
-    const int tx = tiles_x(), ty = tiles_y(), w = options.width_px, h = options.height_px;
+    ForEachRunOfCells(mask, kTile, fn);
+  }
+  // Same on a grid of `cell` × `cell` pixel cells.
+  template <typename Fn>
+  void ForEachRunOfCells(const std::vector<std::uint8_t>& mask, int cell, Fn fn) const {
+    const int w = options.width_px, h = options.height_px;
+    const int tx = (w + cell - 1) / cell, ty = (h + cell - 1) / cell;
     struct Run {
       int a0, a1, b0, b1;  // tiles [a0, a1) × [b0, b1)
     };
     std::vector<Run> open, next;
     auto flush = [&](const Run& r) {
-      fn(ClipRect{r.a0 * kTile, r.b0 * kTile, std::min(w, r.a1 * kTile), std::min(h, r.b1 * kTile)});
+      fn(ClipRect{r.a0 * cell, r.b0 * cell, std::min(w, r.a1 * cell), std::min(h, r.b1 * cell)});
     };
     for (int b = 0; b < ty; ++b) {
       next.clear();
@@ -824,15 +933,20 @@ struct Renderer::Impl {
     // and only there and where this frame's foreground draws can the resolved picture change.
     std::optional<std::vector<std::uint8_t>> changed;  // tiles; unset: everything
     if (!backgrounds.empty()) BuildTileLists(foreground, &tiles);
-    if (was_in_sync) changed = ChangedTiles(last_foreground_list, last_tiles, foreground, tiles);
+    std::vector<std::uint8_t> background_changed;  // tiles; empty: none
+    if (was_in_sync) {
+      changed = ChangedTiles(last_foreground_list, last_tiles, foreground, tiles, &common_prefix, &common_suffix);
+      last_changed_lists = *changed;
+    }
     int hit = -1;
     for (std::size_t i = 0; i < backgrounds.size(); ++i) {
       if (backgrounds[i].valid && background.SameAs(backgrounds[i].list)) hit = static_cast<int>(i);
     }
     if (changed && hit != current_background) {
       const DrawList& previous = backgrounds[static_cast<std::size_t>(current_background)].list;
-      OrInto(DiffFootprint(previous, hit >= 0 ? backgrounds[static_cast<std::size_t>(hit)].list : background),
-             &*changed);
+      background_changed =
+          DiffFootprint(previous, hit >= 0 ? backgrounds[static_cast<std::size_t>(hit)].list : background);
+      OrInto(background_changed, &*changed);
     }
     bool masked = false;  // the foreground is drawn only in the changed tiles
     if (hit >= 0) {
@@ -871,7 +985,9 @@ struct Renderer::Impl {
     if (current_background >= 0) backgrounds[static_cast<std::size_t>(current_background)].last_used = ++use_count;
     // The changed tiles' rectangles, for the mark and the resolve (everything when unset).
     UploadTileRects(changed ? &*changed : nullptr);
-    if (masked && rect_vertices.empty()) {
+    const std::size_t tile_rect_vertices = rect_vertices.size();
+    if (masked && !rect_vertices.empty()) AddResolveBlocks(background_changed);
+    if (masked && tile_rect_vertices == 0) {
       // Nothing moved: the picture is the last one.
     } else if (masked) {
       MarkRects();
@@ -886,8 +1002,10 @@ struct Renderer::Impl {
     if (backgrounds.empty()) {
       Blit(msaa_fbo, resolve_fbo, whole);
       gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+    } else if (masked) {
+      ResolveRects(tile_rect_vertices, rect_vertices.size() - tile_rect_vertices);
     } else {
-      ResolveRects();
+      ResolveRects(0, rect_vertices.size());
     }
     if (changed) {
       stats.tiles_resolved += Count(*changed);

@@ -43,6 +43,7 @@ struct RenderStats {
   std::int64_t tiles_restored{0};     // 32 px tiles copied from a kept background
   std::int64_t tiles_resolved{0};     // tiles resolved from the multisampled picture
   std::int64_t tiles_read{0};         // tiles read back into the frame
+  std::int64_t pixels_resolved{0};    // pixels resolved by the shader (finer than tiles)
   int tiles_per_frame{0};             // tiles of one whole picture
 };
 
