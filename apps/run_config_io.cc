@@ -218,6 +218,24 @@ const std::vector<Field>& Schema() {
     W("timeout_m", [](RunConfig& c) -> double& { return c.wall_init.timeout_m; }, 0.0, 1000.0, "metres");
     W("min_spread_m", [](RunConfig& c) -> double& { return c.wall_init.min_spread_m; }, 0.0, 10.0, "metres");
 
+    // The rectilinear prior (slam/rectilinear.h).
+    f.push_back(Flag("estimator.rectilinear.enabled", [](RunConfig& c) -> bool& { return c.rectilinear.enabled; }));
+    auto A = [&f](const char* key, auto ref, double lo, double hi, const char* what) {
+      f.push_back(Number(std::string("estimator.rectilinear.") + key, ref, lo, hi, what));
+    };
+    A("on_axis_prior", [](RunConfig& c) -> double& { return c.rectilinear.on_axis_prior; }, 0.001, 0.999,
+      "a probability");
+    A("tolerance_rad", [](RunConfig& c) -> double& { return c.rectilinear.tolerance_rad; }, 1e-6, kPi / 4,
+      "an angle in radians");
+    A("decide_sigma_rad", [](RunConfig& c) -> double& { return c.rectilinear.decide_sigma_rad; }, 0.0, kPi / 4,
+      "an angle in radians");
+    A("decide_log_ratio", [](RunConfig& c) -> double& { return c.rectilinear.decide_log_ratio; }, 0.0, 1e3,
+      "a natural log likelihood ratio");
+    A("found_sigma_rad", [](RunConfig& c) -> double& { return c.rectilinear.found_sigma_rad; }, 0.0, kPi / 4,
+      "an angle in radians");
+    f.push_back(Integer("estimator.rectilinear.max_families",
+                        [](RunConfig& c) -> int& { return c.rectilinear.max_families; }, 0, 16, "axis families"));
+
     // Scenario based data association (SPEC §5.5): every threshold.
 #define IRSLAM_SCENARIO_NUMBER(name, lo, hi, what) \
   f.push_back(Number("estimator.scenario." #name, [](RunConfig& c) -> double& { return c.scenario.name; }, lo, hi, what))

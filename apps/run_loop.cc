@@ -87,6 +87,7 @@ slam::EstimatorDef MakeEstimatorDef(const worlds::World& world, const RunConfig&
   if (config.estimate_wheels) def.odometry.wheel_scale_sigma_rel = config.wheel_radius_tolerance_rel;
   def.scenario = config.scenario;
   def.wall_init = config.wall_init;
+  def.rectilinear = config.rectilinear;
   return def;
 }
 

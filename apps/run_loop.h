@@ -87,6 +87,8 @@ struct RunConfig {
   // of delayed wall initialisation; defaults in their own headers.
   slam::scenario::ScenarioOptions scenario{};
   slam::WallInitOptions wall_init{};
+  // The rectilinear prior (slam/rectilinear.h), both associations.
+  slam::RectilinearOptions rectilinear{};
 };
 
 // Upper triangle of a symmetric 3×3 covariance: xx, xy, xθ, yy, yθ, θθ.

@@ -15,6 +15,7 @@ add_library(irslam_slam
   map_lines.cc
   motion_model.cc
   oracle_ekf.cc
+  rectilinear.cc
   trajectory_evaluation.cc
   wall_model.cc
   scenario/branch.cc

@@ -84,6 +84,8 @@ void EkfSlam::Predict(double counts_left, double counts_right) {
   last_F_ = F;
 }
 
+int EkfSlam::AngleIndex(const StateBlock& b) { return b.offset + b.dim - 1; }
+
 const StateBlock* EkfSlam::Find(int id) const {
   for (const StateBlock& b : blocks_) {
     if (b.id == id) return &b;
@@ -154,7 +156,7 @@ RangePrediction PredictSpotRange(const Eigen::Vector3d& pose, const StateBlock& 
 BeamObservation EkfSlam::PredictBeam(int feature_id, CornerSegment segment, int sensor,
                                      double range_m) const {
   const StateBlock* block = Find(feature_id);
-  if (block == nullptr || block->kind == StateKind::kPoseClone) {
+  if (block == nullptr || !IsMapFeature(*block)) {
     throw std::out_of_range("EkfSlam::PredictBeam: no feature with id " +
                             std::to_string(feature_id));
   }
@@ -272,7 +274,7 @@ void EkfSlam::JosephUpdate(const Eigen::MatrixXd& M, const Eigen::MatrixXd& S,
 void EkfSlam::WrapAngles() {
   x_(2) = WrapAngle(x_(2));
   for (const StateBlock& b : blocks_) {
-    const int angle = b.kind == StateKind::kWall ? b.offset + 1 : b.offset + 2;
+    const int angle = AngleIndex(b);
     x_(angle) = WrapAngle(x_(angle));
   }
 }
@@ -289,7 +291,7 @@ int EkfSlam::AddFeature(StateKind kind, const Eigen::VectorXd& value,
                         const Eigen::MatrixXd& measurement_covariance, Vec2 anchor) {
   const int n = state_size();
   const int dim = static_cast<int>(value.size());
-  assert(dim == (kind == StateKind::kWall ? 2 : 3));
+  assert(dim == DimOf(kind));
   assert(G_x.rows() == dim && G_x.cols() == n);
   const Eigen::MatrixXd GP = G_x * P_;  // dim × n
   Eigen::MatrixXd P_ff = GP * G_x.transpose() + measurement_covariance;

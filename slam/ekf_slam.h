@@ -38,11 +38,17 @@ enum class JacobianMode { kStandard, kFej };
 // "standard" | "fej"; throws std::invalid_argument naming the expected values otherwise.
 JacobianMode ParseJacobianMode(std::string_view name);
 
-enum class StateKind { kWall, kConcaveCorner, kConvexCorner, kPoseClone };
+// kAxis: the direction α of one axis family of the rectilinear prior (rectilinear.h), 1 entry.
+enum class StateKind { kWall, kConcaveCorner, kConvexCorner, kPoseClone, kAxis };
 
 // The corner type of a corner block's kind.
 inline CornerType CornerTypeOf(StateKind kind) {
   return kind == StateKind::kConcaveCorner ? CornerType::kConcave : CornerType::kConvex;
+}
+
+// The entries of a block of that kind.
+inline int DimOf(StateKind kind) {
+  return kind == StateKind::kWall ? 2 : kind == StateKind::kAxis ? 1 : 3;
 }
 
 // One block of the state vector after the robot pose.
@@ -84,6 +90,12 @@ struct BeamObservation {
   Eigen::RowVector3d H_feature{Eigen::RowVector3d::Zero()};
 };
 
+// Walls and corners: the blocks that are the map (not pose clones, not axis directions).
+inline bool IsMapFeature(const StateBlock& b) {
+  return b.kind == StateKind::kWall || b.kind == StateKind::kConcaveCorner ||
+         b.kind == StateKind::kConvexCorner;
+}
+
 class EkfSlam {
  public:
   EkfSlam(RobotModel robot, OdometryNoise odometry, JacobianMode mode, Pose2 start,
@@ -121,6 +133,8 @@ class EkfSlam {
   void SetExtent(int id, double extent_min_m, double extent_max_m);
 
   const StateBlock* Find(int id) const;
+  // Index in the state of the block's angle entry (φ_w, φ_c, a clone's θ, α).
+  static int AngleIndex(const StateBlock& b);
   Eigen::VectorXd value(int id) const;  // the block's current estimate
   const std::vector<StateBlock>& blocks() const { return blocks_; }
 

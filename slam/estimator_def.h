@@ -9,6 +9,7 @@
 #include "slam/delayed_wall_init.h"
 #include "slam/ekf_slam.h"
 #include "slam/range_prediction.h"
+#include "slam/rectilinear.h"
 #include "slam/robot_model.h"
 #include "slam/scenario/scenario_options.h"
 
@@ -24,6 +25,7 @@ struct EstimatorDef {
   double max_incidence_rad{kDefaultMaxIncidenceRad};
   WallInitOptions wall_init;
   bool oracle_corners{true};       // initialise right-angle corners from a mapped wall
+  RectilinearOptions rectilinear;  // the rectilinear prior (both associations)
   scenario::ScenarioOptions scenario;  // --association scenario (SPEC §5.5)
 };
 

@@ -7,7 +7,7 @@ namespace irslam::slam {
 std::vector<MapFeature> MapOfFilter(const EkfSlam& filter) {
   std::vector<MapFeature> out;
   for (const StateBlock& b : filter.blocks()) {
-    if (b.kind == StateKind::kPoseClone) continue;
+    if (!IsMapFeature(b)) continue;
     MapFeature f;
     f.id = b.id;
     f.type = b.kind == StateKind::kWall            ? MapFeature::Type::kWall

@@ -27,9 +27,6 @@ struct MapLine {
   double direction_rad{0.0};  // a corner segment's direction from its corner point
 };
 
-// True for the blocks that are map features (not pose clones).
-inline bool IsMapFeature(const StateBlock& b) { return b.kind != StateKind::kPoseClone; }
-
 // The segments a feature block has: one for a wall, A and B for a corner.
 std::vector<CornerSegment> SegmentsOf(const StateBlock& b);
 

@@ -12,7 +12,10 @@
 namespace irslam::slam {
 
 OracleEkf::OracleEkf(const EstimatorDef& def, OracleTopology topology)
-    : def_(def), topology_(std::move(topology)), filter_(MakeFilter(def, def.max_incidence_rad)) {}
+    : def_(def),
+      topology_(std::move(topology)),
+      filter_(MakeFilter(def, def.max_incidence_rad)),
+      rectilinear_(def.rectilinear) {}
 
 std::string_view OracleEkf::name() const {
   return filter_.mode() == JacobianMode::kFej ? "fej" : "ekf";
@@ -100,6 +103,7 @@ void OracleEkf::Update(const std::vector<RangeReading>& scan,
   std::vector<const PendingWall*> live;
   for (const auto& [label, p] : pending_) live.push_back(&p);
   RemoveUnusedClones(filter_, live);
+  rectilinear_.Apply(filter_);
 }
 
 void OracleEkf::AddPendingSample(int true_wall, int sensor, double range_m,

@@ -60,6 +60,7 @@ class OracleEkf final : public Estimator {
   EstimatorDef def_;
   OracleTopology topology_;
   EkfSlam filter_;
+  RectilinearPrior rectilinear_;
   std::map<int, Association> associations_;  // true wall id → feature (segment)
   std::map<int, PendingWall> pending_;       // true wall id → delayed initialisation
   double odometer_m_{0.0};

@@ -12,6 +12,7 @@
 #include "slam/corner_model.h"
 #include "slam/delayed_wall_init.h"
 #include "slam/ekf_slam.h"
+#include "slam/rectilinear.h"
 
 namespace irslam::slam::scenario {
 
@@ -26,9 +27,11 @@ struct WallTrack {
 using LineKey = std::pair<int, CornerSegment>;
 
 struct ScenarioBranch {
-  explicit ScenarioBranch(EkfSlam f) : filter(std::move(f)) {}
+  explicit ScenarioBranch(EkfSlam f, RectilinearPrior prior = RectilinearPrior{})
+      : filter(std::move(f)), rectilinear(std::move(prior)) {}
 
   EkfSlam filter;
+  RectilinearPrior rectilinear;  // its axis families and decisions
   double log_likelihood{0.0};
   std::vector<double> nis_window;  // NIS of its latest known-feature beams, oldest first
   std::vector<WallTrack> tracks;

@@ -261,6 +261,7 @@ void MaterialiseChild(ScenarioBranch& nb, const Child& child, const ScoredScan& 
   }
   MaintainTracks(nb, tracks);
   FuseCoincidentLines(nb, o);
+  nb.rectilinear.Apply(nb.filter);
 }
 
 }  // namespace irslam::slam::scenario

@@ -47,7 +47,8 @@ ScenarioEstimator::ScenarioEstimator(const EstimatorDef& def)
     : def_(def), options_(def.scenario) {
   Validate(options_);
   def_.wall_init.min_spread_m = std::max(def_.wall_init.min_spread_m, options_.track_min_spread_m);
-  branches_.emplace_back(MakeFilter(def, options_.max_incidence_rad));
+  branches_.emplace_back(MakeFilter(def, options_.max_incidence_rad),
+                         RectilinearPrior(def.rectilinear));
 }
 
 std::string_view ScenarioEstimator::name() const {

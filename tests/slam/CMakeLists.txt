@@ -9,6 +9,7 @@ irslam_test(NAME slam_test
     ekf_slam_test.cc
     feature_init_test.cc
     map_evaluation_test.cc
+    rectilinear_test.cc
     motion_model_test.cc
     oracle_ekf_test.cc
     trajectory_evaluation_test.cc

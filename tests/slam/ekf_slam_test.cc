@@ -154,6 +154,8 @@ Eigen::MatrixXd Nullspace(const EkfSlam& f, const Eigen::Vector3d& pose,
     if (b.kind == StateKind::kWall) {  // anchored (d, φ): δd = n·t + (u·a) δψ
       const Vec2 u = UnitVector(v(1));
       N.block<2, 3>(b.offset, 0) << -u.y, u.x, Dot(u, b.anchor), 0, 0, 1;
+    } else if (b.kind == StateKind::kAxis) {  // an axis direction turns with the map
+      N.block<1, 3>(b.offset, 0) << 0, 0, 1;
     } else {
       N.block<3, 3>(b.offset, 0) << 1, 0, -v(1), 0, 1, v(0), 0, 0, 1;
     }
@@ -219,7 +221,7 @@ NullspaceResiduals MeasureNullspace(JacobianMode mode) {
     for (const StateBlock& b : f.blocks()) ids_k.push_back(b.id);
     if (!frame.scan.empty()) {
       for (const StateBlock& b : f.blocks()) {
-        if (b.kind == StateKind::kPoseClone) continue;
+        if (!IsMapFeature(b)) continue;
         for (CornerSegment seg : {CornerSegment::kA, CornerSegment::kB}) {
           for (int s = 0; s < 2; ++s) {
             const BeamObservation obs = f.PredictBeam(b.id, seg, s, 0.3);
@@ -241,7 +243,7 @@ NullspaceResiduals MeasureNullspace(JacobianMode mode) {
     const Eigen::MatrixXd Nk1 = Nullspace(after, point_of(after), FeaturePoints(after));
     res.max_propagation = std::max(res.max_propagation, (Phi * Nk - Nk1).cwiseAbs().maxCoeff());
     for (const StateBlock& b : after.blocks()) {
-      if (b.kind == StateKind::kPoseClone) continue;
+      if (!IsMapFeature(b)) continue;
       const BeamObservation obs = after.PredictBeam(b.id, CornerSegment::kA, 0, 0.3);
       if (!obs.valid) continue;
       const Eigen::RowVectorXd h = FullRow(after, obs);
