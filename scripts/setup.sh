@@ -10,9 +10,10 @@ packages=(
   libcli11-dev libboost-dev libgtest-dev libgmock-dev libbenchmark-dev ffmpeg
   libssl-dev python3-matplotlib parallel
 )
-# `setup.sh fuzz`: also clang, for the libFuzzer targets (make fuzz).
+# `setup.sh fuzz`: also clang and its runtime libraries (libFuzzer, ASan, UBSan: clang only
+# recommends them, and recommendations are not installed), for the fuzz targets (make fuzz).
 if [ "${1:-}" = fuzz ]; then
-  packages+=(clang)
+  packages+=(clang libclang-rt-dev)
 fi
 
 missing=()
