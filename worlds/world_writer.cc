@@ -123,7 +123,8 @@ std::string WorldToJson(const World& world) {
   root["start"]["heading_deg"] = Degrees(world.start.theta_rad);
 
   // The robot block holds only what differs from RobotDef's defaults (and the sensors only
-  // when they differ from DefaultSensors), so written files follow future default changes.
+  // when they differ from DefaultSensors; none, as in a world built in code, also means the
+  // default pair), so written files follow future default changes and read back unchanged.
   const RobotDef& r = world.robot;
   const RobotDef d;
   Ordered robot = Ordered::object();
@@ -142,7 +143,7 @@ std::string WorldToJson(const World& world) {
   put("caster_weight_fraction", r.caster_weight_fraction, d.caster_weight_fraction);
   put("sensor_rate_hz", r.sensor_rate_hz, d.sensor_rate_hz);
   put("encoder_rate_hz", r.encoder_rate_hz, d.encoder_rate_hz);
-  if (!SameSensors(r.sensors, DefaultSensors(r.radius_m))) {
+  if (!r.sensors.empty() && !SameSensors(r.sensors, DefaultSensors(r.radius_m))) {
     robot["sensors"] = Ordered::array();
     for (const IrSensorDef& s : r.sensors) {
       Ordered o;

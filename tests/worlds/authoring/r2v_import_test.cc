@@ -449,8 +449,9 @@ void CheckImportsAll(bool keep_fixtures) {
     const std::string json = WorldToJson(world);
     World again;
     ASSERT_NO_THROW(again = ParseWorld(json, row.plan));
-    // Stable from then on (the loader fills in the default sensors once).
-    EXPECT_EQ(WorldToJson(ParseWorld(WorldToJson(again), row.plan)), WorldToJson(again));
+    // What import-r2v writes reads back to the same text (found by fuzz/r2v_import_fuzz:
+    // the importer's world had no sensors, written as an empty list the loader then filled).
+    EXPECT_EQ(WorldToJson(again), json);
     EXPECT_EQ(again.walls.size(), world.walls.size());
     TrueMap map;
     ASSERT_NO_THROW(map = ComputeTrueMap(again));
