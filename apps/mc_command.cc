@@ -120,6 +120,9 @@ int McCommand(const McOptions& o) {
   std::vector<std::string> outputs = ShardOutputs(estimators);
   if (whole) outputs = Concat(outputs, ReportOutputs(estimators, o.plots));
   if (o.keep_runs) outputs.push_back("runs");
+  // Locked before its outputs are checked: two sweeps into one --out would interleave.
+  PrepareOutputDir(o.run.out_dir, {}, /*overwrite=*/true);
+  const DirectoryLock lock(o.run.out_dir);
   PrepareOutputDir(o.run.out_dir, outputs, o.run.overwrite);
   const std::string python = whole && o.plots ? FindPlotPython() : "";
   const fs::path dir(o.run.out_dir);
@@ -175,6 +178,8 @@ int McMergeCommand(const McMergeOptions& o) {
   std::vector<McShard> shards;
   for (const std::string& d : o.shard_dirs) shards.push_back(ReadShard(d));
   McShard merged = MergeShards(std::move(shards));
+  PrepareOutputDir(o.out_dir, {}, /*overwrite=*/true);
+  const DirectoryLock lock(o.out_dir);
   PrepareOutputDir(o.out_dir,
                    Concat(ShardOutputs(merged.sweep.estimators),
                           ReportOutputs(merged.sweep.estimators, o.plots)),

@@ -110,12 +110,9 @@ std::string ReadText(const fs::path& path) {
   return s.str();
 }
 
-void WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
-  out << text;
-  if (!out) throw std::runtime_error(path.string() + ": write failed");
-}
+// Checked and renamed when complete (OutputFile): a failed write is exit 1, the file named,
+// and a killed sweep leaves no file that looks complete.
+void WriteText(const fs::path& path, const std::string& text) { WriteOutputFile(path, text); }
 
 std::string RunsCsv(const std::vector<McRow>& rows) {
   std::vector<std::string> columns;  // union, in order of first appearance

@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstring>
+#include <fstream>
 
 namespace irslam::app {
 
@@ -96,12 +98,7 @@ OutputFile::OutputFile(fs::path path) : path_(std::move(path)) {
     temporary_ = path_;
     fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
   } else {
-    const fs::path dir = path_.parent_path();
-    std::string name = ".";  // built by appending: GCC 12 warns falsely on "." + string
-    name += path_.filename().string();
-    name += ".tmp-";
-    name += std::to_string(::getpid());
-    temporary_ = dir / name;
+    temporary_ = TemporaryPath(path_, ::getpid());
     fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   }
   if (fd_ < 0) throw UsageError(path_.string() + ": cannot open for writing: " + Errno());
@@ -142,14 +139,64 @@ void OutputFile::Commit() {
   committed_ = true;
 }
 
-int RemoveStaleTemporaries(const fs::path& dir) {
+fs::path TemporaryPath(const fs::path& target, long pid, bool keep_extension) {
+  std::string name = ".";  // built by appending: GCC 12 warns falsely on "." + string
+  name += (keep_extension ? target.stem() : target.filename()).string();
+  name += ".tmp-";
+  name += std::to_string(pid);
+  if (keep_extension) name += target.extension().string();
+  return target.parent_path() / name;
+}
+
+namespace {
+
+// True while process `pid` exists and is not a zombie (a killed writer that nobody has
+// reaped yet holds no file open).
+bool ProcessRuns(long pid) {
+  if (pid <= 0) return false;
+  if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text;
+  if (!std::getline(stat, text)) return true;  // no /proc: trust kill()
+  const std::size_t paren = text.rfind(')');
+  return paren == std::string::npos || paren + 2 >= text.size() || text[paren + 2] != 'Z';
+}
+
+// The writer's pid when `name` is a temporary of `output` (either form of TemporaryPath),
+// else -1.
+long TemporaryPid(const std::string& name, const std::string& output) {
+  const fs::path target(output);
+  for (const bool keep_extension : {false, true}) {
+    std::string head = ".";  // built by appending: GCC 12 warns falsely on "." + string
+    head += (keep_extension ? target.stem() : target.filename()).string();
+    head += ".tmp-";
+    const std::string tail = keep_extension ? target.extension().string() : "";
+    if (name.size() <= head.size() + tail.size() || name.compare(0, head.size(), head) != 0 ||
+        name.compare(name.size() - tail.size(), tail.size(), tail) != 0) {
+      continue;
+    }
+    const std::string digits = name.substr(head.size(), name.size() - head.size() - tail.size());
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    return std::stol(digits);
+  }
+  return -1;
+}
+
+}  // namespace
+
+int RemoveStaleTemporaries(const fs::path& dir, const std::vector<std::string>& outputs) {
   int removed = 0;
   std::error_code ec;
   for (const fs::directory_entry& entry : fs::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
-    if (name.size() > 1 && name[0] == '.' && name.find(".tmp-") != std::string::npos &&
-        entry.is_regular_file(ec)) {
-      if (fs::remove(entry.path(), ec)) ++removed;
+    if (name.empty() || name[0] != '.' || !entry.is_regular_file(ec)) continue;
+    for (const std::string& output : outputs) {
+      const long pid = TemporaryPid(name, output);
+      if (pid < 0) continue;
+      if (pid != ::getpid() && !ProcessRuns(pid) && fs::remove(entry.path(), ec)) ++removed;
+      break;
     }
   }
   return removed;

@@ -76,9 +76,18 @@ class OutputFile {
   bool committed_{false};
 };
 
-// Removes temporaries (".*.tmp-PID") that runs killed earlier left in `dir`; call it while
-// holding the directory's lock. Returns how many were removed.
-int RemoveStaleTemporaries(const std::filesystem::path& dir);
+// The temporary name of `target` for process `pid`: ".NAME.tmp-PID" beside it, or with
+// `keep_extension` ".STEM.tmp-PID.EXT" (for ffmpeg, which picks the container from it).
+std::filesystem::path TemporaryPath(const std::filesystem::path& target, long pid,
+                                    bool keep_extension = false);
+
+// Removes the temporaries that irslam processes killed earlier left for `outputs` (file
+// names in `dir`): only names TemporaryPath gives for one of them, only regular files, and
+// only when the process named in them no longer runs; a user's own dot-files, another
+// tool's temporaries and a live writer's files are never touched. Call it while holding the
+// directory's lock. Returns how many were removed.
+int RemoveStaleTemporaries(const std::filesystem::path& dir,
+                           const std::vector<std::string>& outputs);
 
 // Writes `bytes` to `path` through an OutputFile (checked, renamed when complete).
 void WriteOutputFile(const std::filesystem::path& path, std::string_view bytes);

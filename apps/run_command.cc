@@ -246,6 +246,9 @@ int RunCommand(const RunOptions& options) {
   // its outputs are checked, then each output's temporary file is created: a place that
   // cannot be written is refused now (exit 2), and until the run is complete no output has
   // its final name.
+  // SIGINT is caught from here on (a Ctrl-C while the outputs and the renderer are set up
+  // stops the run at its first step), so that it always ends as an interrupted run.
+  const InterruptGuard interrupt_guard;
   const std::filesystem::path dir(o.out_dir);
   PrepareOutputDir(dir, {}, /*overwrite=*/true);  // exists, is a directory, can be written
   const DirectoryLock lock(dir);
@@ -253,7 +256,21 @@ int RunCommand(const RunOptions& options) {
   outputs.insert(outputs.end(), kTumOutputs.begin(), kTumOutputs.end());
   outputs.push_back("config.json");
   PrepareOutputDir(dir, outputs, o.overwrite);
-  RemoveStaleTemporaries(dir);  // left by runs killed before (we hold the lock)
+  // Temporaries that runs killed before left for these outputs (we hold the lock), and for
+  // the pictures where they go.
+  std::vector<std::string> stale = outputs;
+  for (const std::string& picture : {o.png_path, o.video_path}) {
+    if (picture.empty()) continue;
+    const std::filesystem::path p(picture);
+    const std::filesystem::path where = p.parent_path().empty() ? "." : p.parent_path();
+    std::error_code ec;
+    if (std::filesystem::equivalent(where, dir, ec)) {
+      stale.push_back(p.filename().string());
+    } else if (std::filesystem::is_directory(where, ec)) {
+      RemoveStaleTemporaries(where, {p.filename().string()});
+    }
+  }
+  RemoveStaleTemporaries(dir, stale);
   OutputFile metrics_file(dir / "metrics.json");
   OutputFile trajectory_file(dir / "trajectory.csv");
   OutputFile map_file(dir / "map.json");
@@ -276,9 +293,7 @@ int RunCommand(const RunOptions& options) {
     }
     // ffmpeg picks the container from the extension: ".run.tmp-PID.mp4" beside run.mp4.
     const std::filesystem::path target(o.video_path);
-    video_temporary = target.parent_path() / ("." + target.stem().string() + ".tmp-" +
-                                              std::to_string(::getpid()) +
-                                              target.extension().string());
+    video_temporary = TemporaryPath(target, ::getpid(), /*keep_extension=*/true);
   }
   const bool pictures = !o.png_path.empty() || !o.frames_dir.empty() || !o.video_path.empty();
   std::unique_ptr<render::Renderer> renderer;
@@ -292,13 +307,16 @@ int RunCommand(const RunOptions& options) {
         world, config.estimator != EstimatorKind::kNone,
         config.association == AssociationKind::kScenario);
   }
-  // Removes the video's temporary unless it was renamed (a failed or interrupted run).
+  // Removes the video's temporary unless it was renamed (a failed or interrupted run), once
+  // ffmpeg has ended (it writes its trailer when its input closes).
   struct RemoveOnExit {
     std::filesystem::path path;
+    std::unique_ptr<render::VideoWriter>* writer;
     ~RemoveOnExit() {
+      writer->reset();
       if (!path.empty()) ::unlink(path.c_str());
     }
-  } video_cleanup;
+  } video_cleanup{{}, &video};
   if (!o.video_path.empty()) {
     render::VideoOptions vo;
     vo.path = video_temporary.string();
@@ -326,7 +344,17 @@ int RunCommand(const RunOptions& options) {
         std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(frame_index));
         pngs->Write(image, (std::filesystem::path(o.frames_dir) / name).string());
       }
-      if (video) video->AddFrame(image);
+      if (video) {
+        // Ctrl-C reaches ffmpeg too (one process group): it stops reading, and the frame
+        // that finds its pipe closed belongs to the interrupted run, not to a fault.
+        if (g_interrupted) throw Interrupted{view.sim.time_s()};
+        try {
+          video->AddFrame(image);
+        } catch (const render::RenderError&) {
+          if (g_interrupted) throw Interrupted{view.sim.time_s()};
+          throw;
+        }
+      }
       ++frame_index;
       while (clock.Due(view.sim.time_s())) clock.Advance();
     };
@@ -335,7 +363,6 @@ int RunCommand(const RunOptions& options) {
   ProgressBar bar(world.name, !o.quiet && ProgressBar::StderrIsTerminal());
   RunResult result;
   {
-    const InterruptGuard interrupt_guard;
     try {
       result = Run(world, config, observer, [&](double f) {
         bar.Update(f);

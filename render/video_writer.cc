@@ -93,8 +93,16 @@ Child Spawn(const std::vector<std::string>& args, bool capture_stderr) {
   std::vector<char*> argv;
   for (const std::string& s : args) argv.push_back(const_cast<char*>(s.c_str()));
   argv.push_back(nullptr);
+  // A process group of its own: Ctrl-C at a terminal goes to irslam alone, which stops and
+  // closes the pipe, rather than to ffmpeg too, which would stop reading mid-frame while
+  // irslam's write waits on the pipe.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
   pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawnp(&pid, argv[0], &actions, &attributes, argv.data(), environ);
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   close(in[0]);
   if (capture_stderr) close(err[1]);

@@ -2,12 +2,15 @@
 // and cause, outputs never overwritten unasked, byte-identical outputs for a seed.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -286,8 +289,10 @@ TEST(CliTest, ScriptControllerDrivesAValidScript) {
 }
 
 // Starts `irslam run` in the background, returning its pid; output to `log`.
-pid_t StartRun(const std::string& args, const fs::path& log) {
-  const std::string command = std::string(IRSLAM_EXE) + " " + args + " >" + log.string() + " 2>&1 & echo $!";
+// `prefix` goes before the program ("setsid ": a session and process group of its own).
+pid_t StartRun(const std::string& args, const fs::path& log, const std::string& prefix = "") {
+  const std::string command =
+      prefix + IRSLAM_EXE + " " + args + " >" + log.string() + " 2>&1 & echo $!";
   FILE* pipe = popen(command.c_str(), "r");
   int pid = -1;
   if (pipe && std::fscanf(pipe, "%d", &pid) != 1) pid = -1;
@@ -378,6 +383,118 @@ TEST(CliTest, SecondRunIntoTheSameOutIsRefusedWhileTheFirstWrites) {
       << second.output;
   fs::remove_all(out);
   fs::remove(log);
+}
+
+// The pid of a process that has ended (and been reaped): no file can still be open in it.
+pid_t EndedPid() {
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return child;
+}
+
+TEST(CliTest, RunRemovesOnlyItsOwnStaleTemporaries) {
+  const fs::path out = TempDir("stale");
+  fs::create_directories(out);
+  const std::string dead = std::to_string(EndedPid());
+  const std::string live = std::to_string(::getpid());  // this test: a writer that still runs
+  const std::vector<std::string> removed = {".metrics.json.tmp-" + dead,
+                                            ".trajectory.csv.tmp-" + dead,
+                                            ".final.tmp-" + dead + ".png", ".final.png.tmp-" + dead};
+  const std::vector<std::string> kept = {
+      ".metrics.json.tmp-" + live,  // its writer runs
+      ".notes.tmp-" + dead,         // not an output of a run: the user's own file
+      ".trajectory.csv.tmp-12ab",   // not a pid
+      ".map.json.tmp-" + dead + "~",
+      "metrics.json.tmp-" + dead,   // not hidden: not a name irslam gives its temporaries
+  };
+  for (const auto& names : {removed, kept}) {
+    for (const std::string& name : names) std::ofstream(out / name) << "x";
+  }
+  const Result r =
+      Irslam("run " + kRect + " -q --duration 2 --png final.png --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const std::string& name : removed) EXPECT_FALSE(fs::exists(out / name)) << name;
+  for (const std::string& name : kept) EXPECT_EQ(Slurp(out / name), "x") << name;
+  EXPECT_TRUE(fs::exists(out / "final.png"));
+  fs::remove_all(out);
+}
+
+// Waits up to 60 s until another process holds the flock of DIR/.irslam.lock.
+bool WaitUntilLocked(const fs::path& dir) {
+  for (int i = 0; i < 6000; ++i) {
+    const int fd = ::open((dir / ".irslam.lock").c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd >= 0) {
+      const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
+      ::close(fd);  // releases it at once when we got it
+      if (held) return true;
+    }
+    usleep(10000);
+  }
+  return false;
+}
+
+TEST(CliTest, SecondMcIntoTheSameOutIsRefusedWhileTheFirstWrites) {
+  const fs::path out = TempDir("mc_lock");
+  fs::create_directories(out);
+  const fs::path log = out.string() + ".log";
+  const pid_t pid = StartRun("mc " + kRect + " -q --runs 200 --duration 600 --threads 1 --out " +
+                                 out.string(),
+                             log);
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(WaitUntilLocked(out)) << Slurp(log);
+  const Result second =
+      Irslam("mc " + kRect + " -q --runs 2 --duration 2 --overwrite --out " + out.string());
+  kill(pid, SIGKILL);
+  WaitStatus(pid);
+  EXPECT_EQ(second.status, 2) << second.output;
+  EXPECT_NE(second.output.find("another irslam run is writing into this directory"),
+            std::string::npos)
+      << second.output;
+  // The killed sweep wrote nothing under a final name.
+  EXPECT_TRUE(VisibleFiles(out).empty()) << VisibleFiles(out).front();
+  fs::remove_all(out);
+  fs::remove(log);
+}
+
+// Ctrl-C during --video goes to the terminal's foreground process group (setsid makes the
+// run the leader of its own, as a shell's job is); SIGINT can also be sent to irslam alone.
+// Either way the run stops cleanly, says so, and leaves no video, no temporary and no ffmpeg
+// behind (before ffmpeg had a process group of its own, the group's SIGINT stopped it
+// mid-frame and the run hung in a write to its pipe, or ended in "internal error").
+TEST(CliTest, InterruptedVideoRunLeavesNoVideoAndNoFfmpeg) {
+  for (const bool whole_group : {true, false}) {
+    SCOPED_TRACE(whole_group ? "SIGINT to the process group" : "SIGINT to irslam alone");
+    const fs::path out = TempDir(whole_group ? "video_int_group" : "video_int_pid");
+    fs::create_directories(out);
+    const fs::path log = out.string() + ".log";
+    const pid_t pid = StartRun("run " + kRect + " -q --duration 20000 --video run.mp4 --out " +
+                                   out.string(),
+                               log, "setsid ");
+    ASSERT_GT(pid, 0);
+    ASSERT_TRUE(WaitForTemporaries(out)) << Slurp(log);
+    usleep(300000);  // some frames into ffmpeg
+    ASSERT_EQ(kill(whole_group ? -pid : pid, SIGINT), 0);
+    ASSERT_EQ(WaitStatus(pid), 0);
+    EXPECT_NE(Slurp(log).find("interrupted at "), std::string::npos) << Slurp(log);
+    EXPECT_EQ(Slurp(log).find("internal error"), std::string::npos) << Slurp(log);
+    EXPECT_TRUE(VisibleFiles(out).empty()) << VisibleFiles(out).front();
+    for (const auto& e : fs::directory_iterator(out)) {
+      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+    }
+    // No process of the run's session (its ffmpeg) outlives it.
+    for (const auto& e : fs::directory_iterator("/proc")) {
+      const std::string name = e.path().filename().string();
+      if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+      const pid_t other = std::atoi(name.c_str());
+      if (Alive(other)) {
+        EXPECT_NE(getsid(other), pid) << "process " << other << " left";
+      }
+    }
+    fs::remove_all(out);
+    fs::remove(log);
+  }
 }
 
 TEST(CliTest, FullDiskWhileWritingTheTrajectoryIsExitOneNamingTheFile) {
