@@ -13,7 +13,6 @@ project(irslam VERSION 0.1.0 LANGUAGES C CXX)
 option(IRSLAM_BUILD_TESTS "Build the gtest suite" ON)
 option(IRSLAM_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(IRSLAM_BUILD_EXAMPLES "Build the examples" ON)
-option(IRSLAM_CHECK_INVARIANTS "Costly invariant checks (covariance symmetric PSD)" OFF)
 
 # Sanitizers for every target of the build (make test-sanitize: address,undefined) and the
 # libFuzzer targets of fuzz/ (make fuzz, clang only).

@@ -1,4 +1,4 @@
-# Google Benchmark targets, one file per module (bench/<module>.cmake) once it exists.
+# Google Benchmark targets, one file per module (bench/<module>.cmake), each required.
 foreach(module engine slam render scenario apps video)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/${module}.cmake OPTIONAL)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${module}.cmake)
 endforeach()

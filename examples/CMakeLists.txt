@@ -1,2 +1,2 @@
-# Examples: one file, one idea (examples/README.md). Added as they land.
-include(${CMAKE_CURRENT_SOURCE_DIR}/examples.cmake OPTIONAL)
+# Examples: one file, one idea (examples/README.md); the list is required.
+include(${CMAKE_CURRENT_SOURCE_DIR}/examples.cmake)

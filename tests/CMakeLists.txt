@@ -1,6 +1,8 @@
-# One folder per module, mirroring the source tree. A module's folder is added once it exists.
-foreach(module core worlds engine slam render apps)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
-endforeach()
+# One folder per module, mirroring the source tree. Listed explicitly: a missing folder fails
+# the configure instead of silently dropping its tests.
+add_subdirectory(core)
+add_subdirectory(worlds)
+add_subdirectory(engine)
+add_subdirectory(slam)
+add_subdirectory(render)
+add_subdirectory(apps)
