@@ -345,8 +345,9 @@ int RunCommand(const RunOptions& options) {
         pngs->Write(image, (std::filesystem::path(o.frames_dir) / name).string());
       }
       if (video) {
-        // Ctrl-C reaches ffmpeg too (one process group): it stops reading, and the frame
-        // that finds its pipe closed belongs to the interrupted run, not to a fault.
+        // A SIGINT sent to ffmpeg as well (it has a process group of its own, but a user
+        // can signal it) stops its reading: the frame that finds the pipe closed belongs
+        // to the interrupted run, not to a fault.
         if (g_interrupted) throw Interrupted{view.sim.time_s()};
         try {
           video->AddFrame(image);
