@@ -1,28 +1,39 @@
 #!/usr/bin/env bash
 # Runs each libFuzzer target for SECONDS (default 60) at -rss_limit_mb=2048, seeded from the
-# shipped files, and prints executions and corpus size. Usage: fuzz/run.sh BUILD_DIR [SECONDS]
+# shipped files, and prints executions and corpus size.
+# Usage: fuzz/run.sh BUILD_DIR [SECONDS] [TARGET...]   (default: every target, one after another)
 # Crashes are written to BUILD_DIR/fuzz-crashes/ (reproduce: BUILD_DIR/fuzz/TARGET FILE) and
 # belong in tests/ as regression fixtures once fixed.
 set -euo pipefail
-build=${1:?usage: fuzz/run.sh BUILD_DIR [SECONDS]}
+build=${1:?usage: fuzz/run.sh BUILD_DIR [SECONDS] [TARGET...]}
 seconds=${2:-60}
+shift $(( $# < 2 ? $# : 2 ))
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(world_loader_fuzz r2v_import_fuzz)
 src=$(cd "$(dirname "$0")/.." && pwd)
 mkdir -p "$build/fuzz-crashes"
 
 # Seeds: every shipped world and invalid-world fixture; every R2V plan, prefixed with the
 # option byte the R2V target reads (scale index 3 = 50 px/m; +8 keeps fixtures).
 seeds="$build/fuzz-seeds"
-rm -rf "$seeds"
-mkdir -p "$seeds/world_loader_fuzz" "$seeds/r2v_import_fuzz"
-cp "$src"/worlds/*.json "$src"/worlds/apartments/*.json "$src"/tests/worlds/invalid/*.json \
-  "$seeds/world_loader_fuzz/"
-for plan in "$src"/data/r2v_lifull/*.txt; do
-  name=$(basename "$plan" .txt)
-  { printf '\x03'; cat "$plan"; } > "$seeds/r2v_import_fuzz/$name"
-  { printf '\x0b'; cat "$plan"; } > "$seeds/r2v_import_fuzz/${name}_fixtures"
+for target in "${targets[@]}"; do
+  rm -rf "${seeds:?}/$target"
+  mkdir -p "$seeds/$target"
+  case $target in
+    world_loader_fuzz)
+      cp "$src"/worlds/*.json "$src"/worlds/apartments/*.json "$src"/tests/worlds/invalid/*.json \
+        "$seeds/$target/" ;;
+    r2v_import_fuzz)
+      for plan in "$src"/data/r2v_lifull/*.txt; do
+        name=$(basename "$plan" .txt)
+        { printf '\x03'; cat "$plan"; } > "$seeds/$target/$name"
+        { printf '\x0b'; cat "$plan"; } > "$seeds/$target/${name}_fixtures"
+      done ;;
+    *) echo "fuzz: unknown target $target" >&2; exit 2 ;;
+  esac
 done
 
-for target in world_loader_fuzz r2v_import_fuzz; do
+for target in "${targets[@]}"; do
   corpus="$build/fuzz-corpus/$target"
   mkdir -p "$corpus"
   dict="$src/fuzz/${target%_fuzz}.dict"
