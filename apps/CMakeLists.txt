@@ -3,6 +3,8 @@
 add_library(irslam_app
   commands.cc
   value_checks.cc
+  coverage.cc
+  coverage_command.cc
   output_guard.cc
   progress_bar.cc
   run_loop.cc

@@ -63,8 +63,8 @@ void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
   Bind(sub, o, "--physics-rate", [](RunConfig& c) -> double& { return c.physics_rate_hz; },
        "Physics steps per second")->check(NumberIn(kPhysicsRateBounds))->capture_default_str();
   Bind(sub, o, "--controller", [](RunConfig& c) -> std::string& { return c.controller.kind; },
-       "wall-follow | bounce | script")
-      ->check(CLI::IsMember({"wall-follow", "bounce", "script"}))->capture_default_str();
+       "vacuum | wall-follow | bounce | script")
+      ->check(CLI::IsMember({"vacuum", "wall-follow", "bounce", "script"}))->capture_default_str();
   sub->add_option("--script", o.script_path,
                   "Script for --controller script: JSON list of {\"drive_m\"|\"turn_deg\"|\"wait_s\": value}");
   Bind(sub, o, "--follow-distance", [](RunConfig& c) -> double& { return c.controller.follow_distance_m; },
@@ -116,6 +116,10 @@ void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
 
 void RegisterCommands(CLI::App& cli, CommandSet& c) {
   CLI::App* run = cli.add_subcommand("run", "Run a robot in a world headless; write metrics, trajectory, map, pictures");
+  // The program's default controller is the robot-vacuum mix (engine/vacuum_controller.h);
+  // the library's RunConfig keeps the wall follower its loop tests were measured with, and so
+  // does `mc` (its consistency figures).
+  c.run.config.controller.kind = "vacuum";
   AddRunOptions(run, c.run, /*with_outputs=*/true);
   run->callback([&c] { c.chosen = [&c] { return RunCommand(c.run); }; });
 
@@ -198,6 +202,22 @@ void RegisterCommands(CLI::App& cli, CommandSet& c) {
   cal->add_flag("--remove-wheel-bias", c.calibrate.remove_wheel_bias,
                 "Take each run's wheel-radius error out first: the noise for --estimate-wheels");
   cal->callback([&c] { c.chosen = [&c] { return CalibrateOdometryCommand(c.calibrate); }; });
+
+  CLI::App* cov = cli.add_subcommand("coverage",
+      "Coverage sweep: worlds x seeds for their cleaning time (20 min per 25 m2, at least 20 min); prints the table");
+  cov->add_option("WORLDS", c.coverage.world_paths, "World files");
+  cov->add_option("--generated", c.coverage.generated,
+                  "Also generated apartments with these seeds, e.g. 1-100 (rooms = 1 + (seed-1) % 8)");
+  cov->add_option("--seeds", c.coverage.seeds, "Run seeds, e.g. 1-3")->capture_default_str();
+  cov->add_option("--controller", c.coverage.controller, "vacuum | wall-follow | bounce")
+      ->check(CLI::IsMember({"vacuum", "wall-follow", "bounce"}))->capture_default_str();
+  cov->add_option("--duration", c.coverage.duration_s, "Simulated seconds per run (default: the cleaning time)")
+      ->check(NumberIn(kDurationBounds));
+  cov->add_option("--threads", c.coverage.threads, "Runs in parallel")->check(CLI::Range(1, 64))->capture_default_str();
+  cov->add_option("--json", c.coverage.json_path, "Also write every run's figures to this JSON file");
+  cov->add_flag("--overwrite", c.coverage.overwrite, "Replace the JSON file if it exists");
+  cov->add_flag("-q,--quiet", c.coverage.quiet, "No progress bar");
+  cov->callback([&c] { c.chosen = [&c] { return CoverageCommand(c.coverage); }; });
 
   CLI::App* gen = cli.add_subcommand("generate", "Generate a random rectilinear apartment (valid by construction)");
   gen->add_option("--rooms", c.generate.rooms, "Number of rooms")

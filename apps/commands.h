@@ -101,6 +101,23 @@ struct GenerateOptions {
   bool overwrite{false};
 };
 
+// `irslam coverage`: the coverage sweep (apps/coverage_command.cc).
+struct CoverageOptions {
+  std::vector<std::string> world_paths;
+  std::string generated;           // generated apartments' seeds, "1-100"; rooms: GeneratedRooms
+  std::string seeds{"1-3"};        // run seeds
+  std::string controller{"vacuum"};
+  double duration_s{0.0};          // 0: each world's cleaning time (CleaningTime_s)
+  int threads{1};
+  std::string json_path;
+  bool overwrite{false};
+  bool quiet{false};
+};
+
+// Rooms of the generated apartment with seed `seed` in the coverage sweep: 1 + (seed − 1) % 8,
+// so seeds 1–100 hold flats of 1 to 8 rooms, each count 12 or 13 times.
+int GeneratedRooms(std::uint64_t seed);
+
 struct CalibrateOptions {
   std::vector<std::string> world_paths;
   int runs{2};
@@ -114,6 +131,7 @@ struct CalibrateOptions {
 
 int RunCommand(const RunOptions& options);
 int CalibrateOdometryCommand(const CalibrateOptions& options);
+int CoverageCommand(const CoverageOptions& options);
 // The run configuration a set of run options describes: --config, the flags given, --script,
 // --set. Throws UsageError for a bad file or a combination that cannot run (scenario
 // association without an estimator, a script without --controller script).
@@ -141,6 +159,7 @@ struct CommandSet {
   ImportOptions import_r2v;
   GenerateOptions generate;
   CalibrateOptions calibrate;
+  CoverageOptions coverage;
   std::function<int()> chosen;
 
   int Dispatch() const { return chosen(); }

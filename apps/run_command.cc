@@ -181,11 +181,12 @@ void CheckRunnable(const worlds::World& world, const RunConfig& config) {
                      " Hz, --physics-rate) a whole number of times, e.g. " + examples + ", got " +
                      HumanNumber(encoder_hz));
   }
-  if (config.controller.kind == "wall-follow") {
+  if (config.controller.kind == "wall-follow" || config.controller.kind == "vacuum") {
     const worlds::RobotDef& robot = world.robot;
     const std::size_t n = robot.sensors.empty() ? 2 : robot.sensors.size();
     if (n < 2 || NearestSensor(robot, DegToRad(-90.0)) == NearestSensor(robot, DegToRad(-45.0))) {
-      throw UsageError(file + ": /robot/sensors: the wall-follow controller needs two IR sensors, "
+      throw UsageError(file + ": /robot/sensors: the " + config.controller.kind +
+                       " controller needs two IR sensors, "
                        "one looking right (-90°) and one front-right (-45°), got " +
                        std::to_string(n) + (n < 2 ? "" : " whose nearest to both is the same") +
                        "; use --controller bounce or script");

@@ -151,12 +151,15 @@ const std::vector<Field>& Schema() {
     f.push_back(Number("wheel_radius_tolerance_rel",
                        [](RunConfig& c) -> double& { return c.wheel_radius_tolerance_rel; }, 0.0, 0.05,
                        "relative sigma of each wheel's true radius"));
-    f.push_back(Choice("controller.kind", {"wall-follow", "bounce", "script"},
+    f.push_back(Choice("controller.kind", {"vacuum", "wall-follow", "bounce", "script"},
                        [](const RunConfig& c) { return c.controller.kind; },
                        [](RunConfig& c, const std::string& n) { c.controller.kind = n; }));
     f.push_back(Number("controller.follow_distance_m",
                        [](RunConfig& c) -> double& { return c.controller.follow_distance_m; }, 0.12, 0.6,
                        "wall-following distance in metres"));
+    f.push_back(Number("controller.vacuum.edge_distance_m",
+                       [](RunConfig& c) -> double& { return c.controller.vacuum.edge_distance_m; }, 0.1, 0.6,
+                       "the vacuum's edge-cleaning distance in metres"));
     f.push_back(Number("controller.speed_m_s", [](RunConfig& c) -> double& { return c.controller.speed_m_s; },
                        0.02, 0.3, "cruise speed in m/s"));
     f.push_back({"controller.script", [](const RunConfig& c) { return ScriptJson(c.controller.script); },

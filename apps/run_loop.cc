@@ -9,6 +9,7 @@
 #include "slam/dead_reckoning.h"
 #include "slam/oracle_ekf.h"
 #include "slam/scenario/scenario_estimator.h"
+#include "engine/make_controller.h"
 #include "worlds/true_map.h"
 
 namespace irslam::app {

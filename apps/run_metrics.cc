@@ -110,6 +110,7 @@ RunMetrics ComputeMetrics(const worlds::World& world, const worlds::TrueMap& tru
     if (result.wall_seen[i]) seen_length += true_map.walls[i].length_m();
   }
   m.boundary_seen_fraction = total_length > 0 ? seen_length / total_length : 0.0;
+  m.coverage = EvaluateCoverage(world, result.steps);
 
   std::vector<slam::TrajectorySample> dr, est;
   dr.reserve(result.steps.size());

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "apps/coverage.h"
 #include "apps/run_loop.h"
 #include "slam/map_evaluation.h"
 #include "slam/trajectory_evaluation.h"
@@ -37,6 +38,7 @@ struct RunMetrics {
   double distance_m{0.0};
   int bumps{0};
   double boundary_seen_fraction{0.0};  // length share of the true walls hit by valid beams
+  CoverageMetrics coverage;            // floor swept by the body (apps/coverage.h)
   slam::TrajectoryMetrics odometry;
   std::optional<slam::TrajectoryMetrics> slam;  // absent for --estimator none
   std::string estimator, association;

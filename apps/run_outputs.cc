@@ -80,6 +80,22 @@ std::string MetricsToJson(const RunMetrics& m) {
   j["distance_m"] = Round(m.distance_m);
   j["bumps"] = m.bumps;
   j["boundary_seen_fraction"] = Round(m.boundary_seen_fraction);
+  // Floor coverage (apps/coverage.h): times are null when the fraction was never reached.
+  const CoverageMetrics& c = m.coverage;
+  auto optional_time = [](const std::optional<double>& t) {
+    return t ? ordered_json(Round(*t, 2)) : ordered_json(nullptr);
+  };
+  j["floor_coverage_fraction"] = Round(c.floor_coverage_fraction);
+  j["reachable_floor_m2"] = Round(c.reachable_floor_m2, 4);
+  j["free_floor_m2"] = Round(c.free_floor_m2, 4);
+  j["coverage_time_50_s"] = optional_time(c.time_to_50_s);
+  j["coverage_time_90_s"] = optional_time(c.time_to_90_s);
+  j["bumps_per_minute"] = Round(c.bumps_per_minute, 4);
+  j["trap_windows"] = c.trap_windows;
+  j["low_gain_windows"] = c.low_gain_windows;
+  j["trapped_s"] = Round(c.trapped_s, 2);
+  j["first_trap_s"] = optional_time(c.first_trap_s);
+  j["in_place_turning_s"] = Round(c.in_place_turning_s, 2);
   j["odometry"] = TrajectoryJson(m.odometry);
   if (m.slam) {
     ordered_json out;
@@ -261,10 +277,12 @@ std::string SummaryLine(const RunMetrics& m) {
   char buf[512];
   int n = std::snprintf(buf, sizeof buf,
                         "%s seed %llu: %.0f s simulated in %.2f s (%.0fx real time), %.1f m, "
-                        "%d bumps | dead reckoning ATE %.3f m",
+                        "%d bumps | floor covered %.1f%% of %.1f m², boundary seen %.1f%% | "
+                        "dead reckoning ATE %.3f m",
                         m.world.c_str(), static_cast<unsigned long long>(m.seed), m.duration_s,
                         m.wall_time_s, m.realtime_factor, m.distance_m, m.bumps,
-                        m.odometry.ate_rmse_m);
+                        100.0 * m.coverage.floor_coverage_fraction, m.coverage.reachable_floor_m2,
+                        100.0 * m.boundary_seen_fraction, m.odometry.ate_rmse_m);
   if (m.slam && n > 0 && n < static_cast<int>(sizeof buf)) {
     std::snprintf(buf + n, sizeof buf - n,
                   " | %s/%s ATE %.3f m, final heading %.2f deg, ANEES %.2f, walls %d/%d found "

@@ -83,8 +83,24 @@ void SceneBuilder::AddMap(const std::vector<slam::MapFeature>& map, render::Scen
   }
 }
 
-render::Scene SceneBuilder::Build(const StepView& view, std::optional<double> speedup) const {
+render::CoverageLayer SceneBuilder::Layer(const CoverageGrid& grid, double fraction) {
+  render::CoverageLayer layer;
+  layer.origin = grid.origin;
+  layer.cell_m = grid.cell_m;
+  layer.nx = grid.nx;
+  layer.ny = grid.ny;
+  layer.cells = grid.cells;  // same cell codes (CoverageGrid::Cell = render::CoverageLayer::Cell)
+  layer.fraction = fraction;
+  return layer;
+}
+
+render::Scene SceneBuilder::Build(const StepView& view, std::optional<double> speedup) {
   render::Scene scene = base_;
+  if (!live_coverage_) live_coverage_ = std::make_unique<CoverageTracker>(world_);
+  for (; live_steps_ < view.steps.size(); ++live_steps_) {
+    live_coverage_->Visit(view.steps[live_steps_].truth.translation());
+  }
+  scene.coverage = Layer(live_coverage_->grid(), live_coverage_->fraction());
   const engine::TruthFrame& truth = view.sim.truth();
   scene.robot = truth.pose;
   const auto& sensors = world_.robot.sensors;
@@ -123,6 +139,9 @@ void SceneBuilder::AddLatest(const StepRecord& last, bool with_estimate, render:
 
 render::Scene SceneBuilder::BuildFinal(const RunResult& result) const {
   render::Scene scene = base_;
+  CoverageGrid grid;
+  const CoverageMetrics coverage = EvaluateCoverage(world_, result.steps, {}, &grid);
+  scene.coverage = Layer(grid, coverage.floor_coverage_fraction);
   const bool with_estimate = with_estimate_;
   AddPaths(result.steps, with_estimate, &scene);
   if (!result.steps.empty()) {

@@ -1,10 +1,12 @@
-// Builds render::Scene snapshots of a live run: the world, the true robot and its beams,
-// the three trajectories, the estimate and its map, and the text overlay.
+// Builds render::Scene snapshots of a live run: the world, the floor swept so far, the true
+// robot and its beams, the three trajectories, the estimate and its map, and the text overlay.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 
+#include "apps/coverage.h"
 #include "apps/run_loop.h"
 #include "render/scene.h"
 
@@ -16,8 +18,10 @@ class SceneBuilder {
   // estimate; `scenario` shows the live hypothesis count. Computes the static part once.
   SceneBuilder(const worlds::World& world, bool with_estimate, bool scenario);
 
-  // The scene after the latest step of `view`. `speedup` is shown when set (videos).
-  render::Scene Build(const StepView& view, std::optional<double> speedup) const;
+  // The scene after the latest step of `view`. `speedup` is shown when set (videos). The
+  // coverage overlay is swept on from the steps since the previous call, so calls must
+  // follow one run in order.
+  render::Scene Build(const StepView& view, std::optional<double> speedup);
 
   // The scene of a finished run (no live simulation): final poses, paths and map; in
   // scenario mode the overlay shows the run's largest hypothesis count.
@@ -30,10 +34,14 @@ class SceneBuilder {
   // Time, errors and the estimated pose after the latest step.
   static void AddLatest(const StepRecord& last, bool with_estimate, render::Scene* scene);
 
+  static render::CoverageLayer Layer(const CoverageGrid& grid, double fraction);
+
   worlds::World world_;
   bool with_estimate_{false};
   bool scenario_;
   render::Scene base_;
+  std::unique_ptr<CoverageTracker> live_coverage_;  // the floor swept by the steps seen so far
+  std::size_t live_steps_{0};
 };
 
 }  // namespace irslam::app

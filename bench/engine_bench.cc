@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "engine/controller.h"
+#include "engine/make_controller.h"
 #include "engine/simulation.h"
 #include "worlds/world_loader.h"
 

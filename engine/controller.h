@@ -1,18 +1,18 @@
-// Turns the robot's own sensor frames into wheel speed commands (SPEC §4 controllers).
+// The interface every controller implements and the definition a run builds one from
+// (SPEC §4 controllers).
 //
 // A controller sees only what a real robot has: encoder ticks (its own odometry), the IR
 // readings and the bumper. It is called once per encoder interval with the latest frame;
-// `ranges` is non-empty only on scan frames, so controllers keep the last scan.
+// `ranges` is non-empty only on scan frames, so controllers keep the last scan. The
+// controllers themselves live in their own headers (vacuum_controller.h, wall_follower.h,
+// bounce_controller.h, scripted_controller.h); make_controller.h builds one by name.
 #pragma once
 
-#include <cstdint>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/sensor_frame.h"
-#include "engine/simulation.h"
-#include "worlds/world.h"
+#include "engine/wheel_command.h"
 
 namespace irslam::engine {
 
@@ -31,19 +31,22 @@ struct ScriptSegment {
   double duration_s{0.0};  // kWait
 };
 
+// The robot-vacuum controller's edge-cleaning distance (vacuum_controller.h).
+struct VacuumDef {
+  // Side beam set point while edge cleaning: close to the wall, as a vacuum's side brush
+  // wants it, but above the IR's 0.10 m minimum range with room for its 10 % noise.
+  double edge_distance_m{0.12};
+};
+
 struct ControllerDef {
-  std::string kind = "wall-follow";  // "wall-follow" | "bounce" | "script"
+  // "vacuum" | "wall-follow" | "bounce" | "script". The library's default stays the wall
+  // follower the estimator's loop tests were measured with; the irslam program's default
+  // is "vacuum" (apps/commands.h).
+  std::string kind = "wall-follow";
   double follow_distance_m = 0.25;   // wall following: side beam set point
   double speed_m_s = 0.2;            // cruise speed
   std::vector<ScriptSegment> script;
+  VacuumDef vacuum;
 };
-
-// Throws std::invalid_argument for an unknown kind or a non-positive speed/distance.
-std::unique_ptr<Controller> MakeController(const ControllerDef& def,
-                                           const worlds::RobotDef& robot, std::uint64_t seed);
-
-// Wheel speeds for a body twist: v_{L,R} = v ∓ ω·b/2, scaled down together so neither
-// exceeds max speed (the turn radius is kept).
-WheelCommand WheelsFromTwist(double v_m_s, double omega_rad_s, const worlds::RobotDef& robot);
 
 }  // namespace irslam::engine

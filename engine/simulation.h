@@ -15,16 +15,11 @@
 #include "core/pose2.h"
 #include "core/sensor_frame.h"
 #include "core/vec2.h"
+#include "engine/wheel_command.h"
 #include "worlds/true_map.h"
 #include "worlds/world.h"
 
 namespace irslam::engine {
-
-// Wheel surface speeds, m/s (positive drives forward).
-struct WheelCommand {
-  double left_m_s{0.0};
-  double right_m_s{0.0};
-};
 
 struct SimulationDef {
   double physics_rate_hz{200.0};      // Box2D step rate; a multiple of the encoder rate

@@ -43,6 +43,8 @@ inline constexpr Rgba kConvex = okabe_ito::kReddishPurple;  // convex (protrudin
 inline constexpr Rgba kBeam = okabe_ito::kBluishGreen;  // IR beams and their hit points
 inline constexpr Rgba kSlippery = okabe_ito::kSkyBlue;  // floor with μ below the default
 inline constexpr Rgba kGrippy = okabe_ito::kYellow;     // floor with μ above the default
+inline constexpr Rgba kSweptFloor = okabe_ito::kBluishGreen.WithAlpha(70);   // coverage overlay
+inline constexpr Rgba kMissedFloor = okabe_ito::kVermillion.WithAlpha(50);   // reachable, not swept
 inline constexpr Rgba kRobotFill{215, 215, 215, 255};  // the robot's body
 inline constexpr Rgba kRobotOutline = okabe_ito::kBlack;
 }  // namespace palette

@@ -8,6 +8,7 @@
 // optional draws nothing, and the legend lists only what is drawn.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -84,6 +85,18 @@ struct EstimatedCorner {
   std::optional<Cov2> cov_xy;  // m²; 95 % ellipse: χ²₂(0.95) = 5.99
 };
 
+// Floor coverage on a grid: which reachable floor the robot's body has swept so far. Cell
+// (i, j) covers [origin + (i, j)·cell_m, origin + (i+1, j+1)·cell_m); drawn as a tint under
+// the paths (swept floor green, reachable floor not swept yet vermillion).
+struct CoverageLayer {
+  enum Cell : std::uint8_t { kNotFloor = 0, kUnswept = 1, kSwept = 2 };
+  Vec2 origin;
+  double cell_m{0.02};
+  int nx{0}, ny{0};
+  std::vector<std::uint8_t> cells;  // row-major, j·nx + i
+  double fraction{0.0};             // swept share of the reachable floor, for the panel
+};
+
 // Text for the side panel. Unset entries are not shown.
 struct Overlay {
   std::string title;                          // e.g. the world's name
@@ -110,6 +123,9 @@ struct Scene {
   double robot_radius_m{0.17};
   std::vector<Ray> rays;
   std::optional<Pose2> start_pose;
+
+  // Floor the robot has swept (run pictures).
+  std::optional<CoverageLayer> coverage;
 
   // Trajectories (polylines of positions).
   std::vector<Vec2> true_path;

@@ -50,6 +50,7 @@ class Painter {
 
     out_ = foreground;
     out_->SetClip(&map_clip);
+    Coverage();
     WallBands();
     Paths();
     EstimatedWalls();
@@ -235,6 +236,52 @@ class Painter {
     }
   }
 
+  // Runs of equal cells, row by row, merged with the rows above while they repeat exactly:
+  // a few thousand rectangles for a flat at 2 cm. Adjacent rectangles share their vertices'
+  // exact pixel coordinates, so the translucent tint has no seams.
+  void Coverage() {
+    if (!scene_.coverage) return;
+    const CoverageLayer& c = *scene_.coverage;
+    if (c.nx <= 0 || c.ny <= 0 || c.cells.size() != static_cast<std::size_t>(c.nx) * c.ny) return;
+    struct Run {
+      int i0, i1;  // [i0, i1)
+      std::uint8_t value;
+      int j0;      // first row of the merged rectangle
+    };
+    auto row_runs = [&](int j) {
+      std::vector<Run> runs;
+      const std::uint8_t* row = &c.cells[static_cast<std::size_t>(j) * c.nx];
+      for (int i = 0; i < c.nx;) {
+        int k = i;
+        while (k < c.nx && row[k] == row[i]) ++k;
+        if (row[i] != CoverageLayer::kNotFloor) runs.push_back({i, k, row[i], j});
+        i = k;
+      }
+      return runs;
+    };
+    auto draw = [&](const Run& r, int j_end) {
+      const Vec2 top_left = P(c.origin + Vec2{r.i0 * c.cell_m, j_end * c.cell_m});
+      const Vec2 bottom_right = P(c.origin + Vec2{r.i1 * c.cell_m, r.j0 * c.cell_m});
+      out_->Rect(top_left, bottom_right, r.value == CoverageLayer::kSwept ? palette::kSweptFloor : palette::kMissedFloor);
+    };
+    std::vector<Run> open;
+    for (int j = 0; j < c.ny; ++j) {
+      std::vector<Run> runs = row_runs(j);
+      std::vector<Run> next;
+      std::size_t a = 0;
+      for (Run& r : runs) {
+        while (a < open.size() && open[a].i0 < r.i0) draw(open[a++], j);
+        if (a < open.size() && open[a].i0 == r.i0 && open[a].i1 == r.i1 && open[a].value == r.value) {
+          r.j0 = open[a++].j0;  // continues the rectangle from the row below
+        }
+        next.push_back(r);
+      }
+      while (a < open.size()) draw(open[a++], j);
+      open = std::move(next);
+    }
+    for (const Run& r : open) draw(r, c.ny);
+  }
+
   void Paths() {
     out_->Polyline(P(scene_.dead_reckoning_path), 1.75 * u_, palette::kDeadReckoning);
     out_->Polyline(P(scene_.estimated_path), 2.5 * u_, palette::kEstimate);
@@ -367,6 +414,10 @@ class Painter {
     if (tcx) e.push_back({Swatch::kLGlyph, palette::kConvex, "convex corner"});
     if (oblique) e.push_back({Swatch::kDots, palette::kConcave, "corner, not 90 deg"});
     if (scene_.start_pose) e.push_back({Swatch::kArrow, palette::kText, "start pose"});
+    if (scene_.coverage) {
+      e.push_back({Swatch::kFill, palette::kSweptFloor, "floor swept"});
+      e.push_back({Swatch::kFill, palette::kMissedFloor, "floor not swept"});
+    }
     if (scene_.true_path.size() > 1) e.push_back({Swatch::kLine, palette::kTruePath, "true path"});
     if (scene_.dead_reckoning_path.size() > 1)
       e.push_back({Swatch::kLine, palette::kDeadReckoning, "dead reckoning"});
@@ -451,6 +502,7 @@ class Painter {
     }
     if (o.odometry_position_error_m)
       lines.push_back(Format("odometry error %.3f m", *o.odometry_position_error_m));
+    if (scene_.coverage) lines.push_back(Format("floor swept %.1f%%", 100.0 * scene_.coverage->fraction));
     for (const std::string& l : o.lines) lines.push_back(l);
     return lines;
   }

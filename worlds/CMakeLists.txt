@@ -2,6 +2,7 @@
 # authoring tools in authoring/ (R2V floor-plan importer, apartment generator, lint).
 add_library(irslam_worlds
   polygon.cc
+  reachable_floor.cc
   true_map.cc
   world.cc
   json_source.cc

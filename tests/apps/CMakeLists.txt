@@ -5,3 +5,11 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/scenario.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/workflow.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/video.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/mc_threads.cmake)
+# Floor coverage and the robot-vacuum controller in the trap worlds (issue 11).
+irslam_test(NAME apps_coverage_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/coverage_test.cc
+  LIBS irslam::app)
+irslam_test(NAME apps_coverage_target_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/coverage_targets_test.cc
+  LIBS irslam::app
+  LABELS target)

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "core/angle.h"
-#include "engine/controller.h"
+#include "engine/make_controller.h"
 #include "engine/scripted_controller.h"
 #include "engine/simulation.h"
 #include "engine/tick_odometry.h"
@@ -47,7 +47,11 @@ TEST(ControllerTest, FactoryRejectsUnknownKindAndBadNumbers) {
   def = ControllerDef{};
   def.follow_distance_m = 0.0;
   EXPECT_THROW(MakeController(def, robot, 1), std::invalid_argument);
-  for (const char* kind : {"wall-follow", "bounce", "script"}) {
+  def = ControllerDef{};
+  def.kind = "vacuum";
+  def.vacuum.edge_distance_m = -0.1;
+  EXPECT_THROW(MakeController(def, robot, 1), std::invalid_argument);
+  for (const char* kind : kControllerKinds) {
     def = ControllerDef{};
     def.kind = kind;
     EXPECT_NE(MakeController(def, robot, 1), nullptr) << kind;
@@ -131,11 +135,14 @@ TEST(BounceControllerTest, SeedChoosesTheTurns) {
   EXPECT_GT(Distance(a.translation(), c.translation()) + std::abs(WrapAngle(a.theta_rad - c.theta_rad)), 1e-3);
 }
 
-TEST(WallFollowerTest, HoldsTheSetDistanceAlongAStraightWall) {
-  // Start parallel to the y = 0 wall at the set distance; after settling the mean side
-  // distance over 10 s is the set point within 2 cm.
+class WallFollowerSetDistanceTest : public ::testing::TestWithParam<double> {};
+
+TEST_P(WallFollowerSetDistanceTest, HoldsTheSetDistanceAlongAStraightWall) {
+  // Start parallel to the y = 0 wall 0.1 m off the set distance; after settling the mean
+  // side distance over 10 s is the set point within 2 cm — at the follower's 0.25 m and at
+  // the vacuum's 0.12 m edge-cleaning distance, which the same law holds.
   worlds::World w = testing::BoxRoom(12.0, 4.0, 0.8);
-  const double set = 0.25;
+  const double set = GetParam();
   Simulation sim(w, testing::StartingAt(Pose2{0.8, w.robot.radius_m + set + 0.1, 0.0}));
   ControllerDef def;
   def.follow_distance_m = set;
@@ -153,6 +160,8 @@ TEST(WallFollowerTest, HoldsTheSetDistanceAlongAStraightWall) {
   EXPECT_NEAR(sum / n, set, 0.02);
   EXPECT_EQ(follower.mode(), WallFollower::Mode::kFollow);
 }
+
+INSTANTIATE_TEST_SUITE_P(FollowerAndEdgeCleaning, WallFollowerSetDistanceTest, ::testing::Values(0.25, 0.12));
 
 TEST(WallFollowerTest, RecoversWhenBoxedIn) {
   // A 0.5 m × 0.45 m pocket: the robot (0.34 m) can only spin and bump. The controller

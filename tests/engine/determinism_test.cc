@@ -8,7 +8,7 @@
 #include <string>
 
 #include "core/random.h"
-#include "engine/controller.h"
+#include "engine/make_controller.h"
 #include "engine/simulation.h"
 #include "test_worlds.h"
 
@@ -64,6 +64,7 @@ std::string PrintedRun(std::uint64_t seed, double seconds, const std::string& ki
 TEST(DeterminismTest, SameSeedGivesByteIdenticalFrames) {
   EXPECT_EQ(PrintedRun(5, 30.0), PrintedRun(5, 30.0));
   EXPECT_EQ(PrintedRun(5, 30.0, "bounce"), PrintedRun(5, 30.0, "bounce"));
+  EXPECT_EQ(PrintedRun(5, 60.0, "vacuum"), PrintedRun(5, 60.0, "vacuum"));
 }
 
 TEST(DeterminismTest, DifferentSeedGivesADifferentRun) {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/controller.h"
+#include "engine/make_controller.h"
 #include "engine/simulation.h"
 #include "worlds/world_loader.h"
 #include "test_worlds.h"

@@ -7,4 +7,7 @@ irslam_test(NAME authoring_test
     authoring/r2v_import_test.cc
     authoring/world_generator_test.cc
     authoring/world_lint_test.cc
+    authoring/world_lint_trap_test.cc
   LIBS irslam::worlds)
+# Coverage geometry (issue 11): the floor a round robot can reach from its start.
+irslam_test(NAME worlds_reachable_floor_test SOURCES reachable_floor_test.cc LIBS irslam::worlds)

@@ -11,6 +11,8 @@
 #include <boost/geometry/geometries/polygon.hpp>
 #include <boost/geometry/algorithms/point_on_surface.hpp>
 
+#include "worlds/polygon.h"
+
 namespace irslam::worlds {
 namespace {
 
@@ -159,6 +161,8 @@ std::string LintKindName(LintKind kind) {
     case LintKind::kNarrowGap: return "narrow gap";
     case LintKind::kUnreachableRegion: return "unreachable region";
     case LintKind::kShortWall: return "short wall";
+    case LintKind::kClutterGap: return "clutter gap";
+    case LintKind::kClutterTrap: return "clutter trap";
   }
   return "?";
 }
@@ -272,6 +276,60 @@ std::vector<LintWarning> LintWorld(const World& world, const TrueMap& map,
                 Fmt(w.location) + " is " + Fmt(length) + " m long, shorter than the sensors resolve (" +
                 Fmt(options.min_wall_length_m) + " m)";
     warnings.push_back(std::move(w));
+  }
+
+  // --- Clutter: circles (legs) against the walls of the start's free space and each other.
+  // The gap is the free distance between the surfaces; 1 mm or less counts as touching.
+  for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
+    const ObstacleDef& leg = world.obstacles[i];
+    if (!leg.is_circle()) continue;
+    const Vec2 c = *leg.circle_center;
+    double wall_gap = std::numeric_limits<double>::infinity();
+    Vec2 wall_point;
+    for (const TrueWall& wall : map.walls) {
+      const double d = DistanceToSegment(c, wall.a, wall.b) - leg.circle_radius_m;
+      if (d < wall_gap) {
+        wall_gap = d;
+        const Vec2 ab = wall.b - wall.a;
+        const double t = std::clamp(Dot(c - wall.a, ab) / std::max(Dot(ab, ab), 1e-18), 0.0, 1.0);
+        wall_point = wall.a + t * ab;
+      }
+    }
+    if (wall_gap > 1e-3 && wall_gap < diameter) {
+      LintWarning w;
+      w.kind = LintKind::kClutterGap;
+      w.location = c;
+      w.value = wall_gap;
+      w.message = LintKindName(w.kind) + ": the circle obstacle at " + Fmt(c) + " leaves " + Fmt(wall_gap) +
+                  " m to the wall at " + Fmt(wall_point) + ": the robot (" + Fmt(diameter) +
+                  " m) cannot pass between them";
+      warnings.push_back(std::move(w));
+    } else if (wall_gap >= diameter && wall_gap < diameter + options.trap_margin_m) {
+      LintWarning w;
+      w.kind = LintKind::kClutterTrap;
+      w.location = c;
+      w.value = wall_gap;
+      w.message = LintKindName(w.kind) + ": the circle obstacle at " + Fmt(c) + " leaves " + Fmt(wall_gap) +
+                  " m to the wall at " + Fmt(wall_point) + ": the robot (" + Fmt(diameter) +
+                  " m) fits between them with " + Fmt(wall_gap - diameter) +
+                  " m to spare and edge cleaning meets the obstacle; keep at least " +
+                  Fmt(diameter + options.trap_margin_m) + " m or less than " + Fmt(diameter) + " m";
+      warnings.push_back(std::move(w));
+    }
+    for (std::size_t j = i + 1; j < world.obstacles.size(); ++j) {
+      const ObstacleDef& other = world.obstacles[j];
+      if (!other.is_circle()) continue;
+      const double gap = Distance(c, *other.circle_center) - leg.circle_radius_m - other.circle_radius_m;
+      if (!(gap > 1e-3 && gap < diameter)) continue;
+      LintWarning w;
+      w.kind = LintKind::kClutterGap;
+      w.location = 0.5 * (c + *other.circle_center);
+      w.value = gap;
+      w.message = LintKindName(w.kind) + ": the circle obstacles at " + Fmt(c) + " and " +
+                  Fmt(*other.circle_center) + " are " + Fmt(gap) + " m apart: the robot (" +
+                  Fmt(diameter) + " m) cannot pass between them";
+      warnings.push_back(std::move(w));
+    }
   }
 
   std::stable_sort(warnings.begin(), warnings.end(), [](const LintWarning& a, const LintWarning& b) {

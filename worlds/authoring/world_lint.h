@@ -18,12 +18,14 @@ enum class LintKind {
   kNarrowGap,          // free gap between two solid boundaries narrower than the robot
   kUnreachableRegion,  // free space the robot's body cannot reach from the start
   kShortWall,          // a true-map wall shorter than the sensors resolve
+  kClutterGap,         // clutter (a circle) closer to a wall or other clutter than the robot's diameter
+  kClutterTrap,        // clutter a robot passes only tightly: within diameter + trap margin of a wall
 };
 
 struct LintWarning {
   LintKind kind{LintKind::kNarrowGap};
   Vec2 location;       // m: middle of the gap, a point of the region, middle of the wall
-  double value{0.0};   // gap width (m), region area (m²) or wall length (m)
+  double value{0.0};   // gap width (m), region area (m²) or wall length (m); clutter: the gap (m)
   std::string message;  // "narrow gap: 0.300 m wide at (1.200, 3.400), the robot needs 0.340 m"
 };
 
@@ -34,6 +36,13 @@ struct LintOptions {
   // Free regions whose area available to the robot's centre is below this are ignored
   // (numerical slivers of the erosion).
   double min_region_area_m2{1e-4};
+  // Clutter traps: a circle (a table or chair leg) whose free gap to a wall is at least the
+  // robot's diameter (it can drive in) but less than the diameter plus this margin. 0.15 m
+  // is the vacuum controller's edge-cleaning distance (0.12 m) plus its few centimetres of
+  // wiggle: such a leg stands in the path of every edge pass along that wall and pens the
+  // robot between leg and wall. (The wall follower at its default 0.25 m set distance
+  // meets legs up to 0.25 m + 0.04 m further out: lint with 0.3 m for it.)
+  double trap_margin_m{0.15};
 };
 
 // Warnings in a deterministic order (kind, then location). `map` is ComputeTrueMap(world).
@@ -41,7 +50,7 @@ struct LintOptions {
 std::vector<LintWarning> LintWorld(const World& world, const TrueMap& map,
                                    const LintOptions& options = {});
 
-// "narrow gap", "unreachable region", "short wall".
+// "narrow gap", "unreachable region", "short wall", "clutter gap", "clutter trap".
 std::string LintKindName(LintKind kind);
 
 }  // namespace irslam::worlds

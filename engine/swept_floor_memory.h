@@ -1,0 +1,58 @@
+// Remembers, in the robot's own odometry frame, which floor its body has swept and where its
+// beams and bumper met obstacles, so that a controller can tell new floor from floor it has
+// cleaned already, and open floor from a wall, without any ground truth.
+//
+// A sparse grid of square cells (10 cm by default); a cell is swept once its centre has
+// been inside the body's footprint (a disc of the body radius, less half a cell so that
+// only cells the body certainly covered count), and an obstacle cell once an IR hit point or
+// a bump's contact point fell in it. Dead reckoning drifts (centimetres per minute, more
+// after collisions), so the memory is trustworthy over minutes, not hours: its users ask
+// about recent sweeping (NewAreaSince) and about the neighbourhood ahead.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <unordered_set>
+
+#include "core/vec2.h"
+
+namespace irslam::engine {
+
+class SweptFloorMemory {
+ public:
+  SweptFloorMemory(double body_radius_m, double cell_m = 0.10);
+
+  // The body is at `position` (odometry frame) at `time_s`; returns the area it sweeps
+  // there for the first time, m².
+  double Sweep(double time_s, Vec2 position);
+
+  bool Swept(Vec2 p) const;
+  // Something solid was sensed at `p` (an IR hit point, a bump's contact point).
+  void MarkObstacle(Vec2 p);
+  bool Obstacle(Vec2 p) const;
+  // Floor swept for the first time within the last `window_s`, m².
+  double NewAreaSince(double time_s, double window_s) const;
+  // The share of samples along the ray from `from` in direction `heading_rad`, one per cell
+  // over [start_m, start_m + length_m], that are unswept floor before the first obstacle
+  // (an obstacle at a quarter of the length scores at most a quarter).
+  double UnsweptFractionAlong(Vec2 from, double heading_rad, double start_m, double length_m) const;
+  // Everything swept so far, m².
+  double total_m2() const { return static_cast<double>(cells_.size()) * cell_m_ * cell_m_; }
+
+ private:
+  std::uint64_t Key(std::int64_t ix, std::int64_t iy) const;
+
+  double cell_m_;
+  double footprint_m_;  // radius within which a cell centre counts as swept
+  std::uint64_t KeyOf(Vec2 p) const;
+
+  std::unordered_set<std::uint64_t> cells_;
+  std::unordered_set<std::uint64_t> obstacles_;
+  struct Gain {
+    double time_s;
+    double area_m2;
+  };
+  std::deque<Gain> gains_;  // new area per Sweep call that found some, the last 10 minutes
+};
+
+}  // namespace irslam::engine
