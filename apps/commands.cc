@@ -69,6 +69,9 @@ void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
                   "Script for --controller script: JSON list of {\"drive_m\"|\"turn_deg\"|\"wait_s\": value}");
   Bind(sub, o, "--follow-distance", [](RunConfig& c) -> double& { return c.controller.follow_distance_m; },
        "Wall-following distance (m)")->check(NumberIn(kFollowDistanceBounds))->capture_default_str();
+  Bind(sub, o, "--edge-distance", [](RunConfig& c) -> double& { return c.controller.vacuum.edge_distance_m; },
+       "Vacuum: the side beam's distance to the wall while edge cleaning (m)")
+      ->check(NumberIn(kEdgeDistanceBounds))->capture_default_str();
   Bind(sub, o, "--speed", [](RunConfig& c) -> double& { return c.controller.speed_m_s; }, "Cruise speed (m/s)")
       ->check(NumberIn(kSpeedBounds))->capture_default_str();
   // Typed at the border: the names map to the enumerations, the message lists the valid ones.

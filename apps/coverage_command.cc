@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -240,15 +239,13 @@ int CoverageCommand(const CoverageOptions& o) {
   std::printf("runs with a trap window (60 s, < 0.25 m² new floor, bumping or turning in place): %d\n",
               trapped);
   if (!o.json_path.empty()) {
-    std::ofstream out(o.json_path, std::ios::binary);
-    if (!out) throw UsageError(o.json_path + ": cannot open for writing");
     ordered_json j;
     j["controller"] = o.controller;
     j["seeds"] = o.seeds;
     j["generated"] = o.generated;
     j["rooms_rule"] = "rooms = 1 + (seed - 1) % 8";
     j["runs"] = json_runs;
-    out << j.dump(2) << "\n";
+    WriteOutputFile(o.json_path, j.dump(2) + "\n");
   }
   return errors > 0 ? 1 : 0;
 }

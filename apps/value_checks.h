@@ -41,6 +41,7 @@ struct IntegerBounds {
 inline constexpr Bounds kDurationBounds{0.1, 86400.0, "simulated seconds"};
 inline constexpr Bounds kPhysicsRateBounds{50.0, 2000.0, "physics steps per second"};
 inline constexpr Bounds kFollowDistanceBounds{0.12, 0.6, "wall-following distance in metres"};
+inline constexpr Bounds kEdgeDistanceBounds{0.1, 0.6, "edge-cleaning distance in metres"};
 inline constexpr Bounds kSpeedBounds{0.02, 0.3, "cruise speed in m/s"};
 // Relative σ of each wheel's true radius: up to 5 % (a worn or mismatched tyre).
 inline constexpr Bounds kWheelToleranceBounds{0.0, 0.05, "relative wheel radius sigma"};

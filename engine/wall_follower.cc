@@ -13,11 +13,14 @@ constexpr double kBackUpSpeed_m_s = 0.1;
 constexpr double kEscapeSeek_m = 1.0;          // straight ahead after an escape, beams ignored
 // A place where traps were found (odometry) is remembered this long; once two traps lie
 // within kDetourRadius_m of each other the place recurs, and following a wall to within
-// kDetourRadius_m of it, the follower leaves the wall by kDetourTurn_rad and seeks the next
+// kDetourRadius_m of it, the follower leaves the wall by a random left turn between
+// kDetourTurnMin_rad and kDetourTurnMax_rad (a fixed angle repeats one detour circuit, lap
+// after lap, that never reaches the rest of the room) and seeks the next
 // wall from kDetourSeek_m further on, instead of being caught there lap after lap.
 constexpr double kTrapMemory_s = 600.0;
 constexpr double kDetourRadius_m = 0.8;
-constexpr double kDetourTurn_rad = 1.0;
+constexpr double kDetourTurnMin_rad = 0.6;
+constexpr double kDetourTurnMax_rad = 2.4;
 constexpr double kDetourSeek_m = 1.5;
 
 TrapDetectorDef FollowerTraps() {
@@ -92,7 +95,7 @@ WheelCommand WallFollower::Command(const SensorFrame& latest) {
       ++detours_;
       seek_after_turn_ = true;
       seek_blind_m_ = kDetourSeek_m;
-      StartBackUp(0.0, kDetourTurn_rad);
+      StartBackUp(0.0, random_.Uniform(kDetourTurnMin_rad, kDetourTurnMax_rad));
     }
   }
 

@@ -12,7 +12,7 @@
 // angle of 90°–180°, and seek a wall straight ahead for at least 1 m before following
 // anything again, so that it leaves the place that caught it. The place is remembered (in
 // odometry, ten minutes); where it has caught the follower twice, following a wall back to
-// within 0.8 m of it, the follower turns 57° away from the wall and seeks the next wall from
+// within 0.8 m of it, the follower turns 34°–138° (random) away from the wall and seeks the next wall from
 // 1.5 m on — a detour round the legs instead of being caught there every lap. Circuits longer than 6 m are the follower's
 // normal business (a room, an island of furniture it maps).
 #pragma once

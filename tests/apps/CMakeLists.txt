@@ -13,3 +13,12 @@ irslam_test(NAME apps_coverage_target_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/coverage_targets_test.cc
   LIBS irslam::app
   LABELS target)
+# The estimator with other IR layouts than the default right-side pair (issue 11).
+irslam_test(NAME apps_sensor_layout_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/sensor_layout_test.cc
+  LIBS irslam::app)
+irslam_test(NAME apps_sensor_layout_target_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/sensor_layout_test.cc
+  LIBS irslam::app
+  LABELS target)
+target_compile_definitions(apps_sensor_layout_target_test PRIVATE IRSLAM_LAYOUT_TARGETS)

@@ -215,7 +215,9 @@ std::vector<HostileCase> HostileCases() {
       {"physics_rate_not_a_multiple", run + "--duration 1 --physics-rate 150", 2,
        "rectangle.json: /robot/encoder_rate_hz: expected an encoder rate that divides the physics "
        "rate (150 Hz, --physics-rate) a whole number of times, e.g. 150, 75, 37.5 or 30, got 100"},
-      {"wall_follower_with_one_sensor", "run " + OneSensorWorld() + " -q --duration 1 --out OUT", 2,
+      {"vacuum_with_one_sensor", "run " + OneSensorWorld() + " -q --duration 1 --out OUT", 2,
+       "/robot/sensors: the vacuum controller needs two IR sensors"},
+      {"wall_follower_with_one_sensor", "run " + OneSensorWorld() + " -q --duration 1 --controller wall-follow --out OUT", 2,
        "/robot/sensors: the wall-follow controller needs two IR sensors"},
       {"png_into_proc", run + "--duration 1 --png /proc/irslam.png", 2,
        "/proc/irslam.png: cannot write into /proc"},

@@ -82,7 +82,7 @@ TEST(RunConfigIoTest, WrongValuesNameTheFileTheKeyAndTheValidValues) {
   EXPECT_EQ(Message(Edited([](auto& j) { j["seed"] = -1; })),
             "c.json: /seed: expected a non-negative integer below 2^64, got -1");
   EXPECT_EQ(Message(Edited([](auto& j) { j["controller"]["kind"] = "zigzag"; })),
-            "c.json: /controller/kind: expected one of wall-follow, bounce, script, got \"zigzag\"");
+            "c.json: /controller/kind: expected one of vacuum, wall-follow, bounce, script, got \"zigzag\"");
 }
 
 TEST(RunConfigIoTest, MissingKeyIsAnErrorNotASilentDefault) {

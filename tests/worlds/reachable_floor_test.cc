@@ -9,7 +9,7 @@
 #include "core/angle.h"
 #include "core/random.h"
 #include "worlds/polygon.h"
-#include "worlds/world_generator.h"
+#include "worlds/authoring/world_generator.h"
 
 namespace irslam::worlds {
 namespace {

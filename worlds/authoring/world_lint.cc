@@ -312,7 +312,7 @@ std::vector<LintWarning> LintWorld(const World& world, const TrueMap& map,
       w.message = LintKindName(w.kind) + ": the circle obstacle at " + Fmt(c) + " leaves " + Fmt(wall_gap) +
                   " m to the wall at " + Fmt(wall_point) + ": the robot (" + Fmt(diameter) +
                   " m) fits between them with " + Fmt(wall_gap - diameter) +
-                  " m to spare and edge cleaning meets the obstacle; keep at least " +
+                  " m to spare, and wall following or edge cleaning along that wall meets the obstacle; keep at least " +
                   Fmt(diameter + options.trap_margin_m) + " m or less than " + Fmt(diameter) + " m";
       warnings.push_back(std::move(w));
     }
