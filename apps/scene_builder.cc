@@ -94,7 +94,7 @@ render::CoverageLayer SceneBuilder::Layer(const CoverageGrid& grid, double fract
   return layer;
 }
 
-render::Scene SceneBuilder::Build(const StepView& view, std::optional<double> speedup) {
+render::Scene SceneBuilder::Build(const StepView& view, std::optional<double> speedup) const {
   render::Scene scene = base_;
   if (!live_coverage_) live_coverage_ = std::make_unique<CoverageTracker>(world_);
   for (; live_steps_ < view.steps.size(); ++live_steps_) {

@@ -21,7 +21,7 @@ class SceneBuilder {
   // The scene after the latest step of `view`. `speedup` is shown when set (videos). The
   // coverage overlay is swept on from the steps since the previous call, so calls must
   // follow one run in order.
-  render::Scene Build(const StepView& view, std::optional<double> speedup);
+  render::Scene Build(const StepView& view, std::optional<double> speedup) const;
 
   // The scene of a finished run (no live simulation): final poses, paths and map; in
   // scenario mode the overlay shows the run's largest hypothesis count.
@@ -40,8 +40,9 @@ class SceneBuilder {
   bool with_estimate_{false};
   bool scenario_;
   render::Scene base_;
-  std::unique_ptr<CoverageTracker> live_coverage_;  // the floor swept by the steps seen so far
-  std::size_t live_steps_{0};
+  // The live overlay is a cache of the steps seen so far, not part of the builder's value.
+  mutable std::unique_ptr<CoverageTracker> live_coverage_;  // the floor swept by the steps seen so far
+  mutable std::size_t live_steps_{0};
 };
 
 }  // namespace irslam::app

@@ -236,8 +236,10 @@ class Painter {
     }
   }
 
-  // Runs of equal cells, row by row, merged with the rows above while they repeat exactly:
-  // a few thousand rectangles for a flat at 2 cm. Adjacent rectangles share their vertices'
+  // Runs of equal cells, row by row, merged with the rows above while they repeat exactly,
+  // within bands of 16 rows: a few thousand rectangles for a flat at 2 cm, and a newly swept
+  // cell changes the rectangles of its band only (the renderer redraws only the tiles whose
+  // triangles changed). Adjacent rectangles share their vertices'
   // exact pixel coordinates, so the translucent tint has no seams.
   void Coverage() {
     if (!scene_.coverage) return;
@@ -265,7 +267,12 @@ class Painter {
       out_->Rect(top_left, bottom_right, r.value == CoverageLayer::kSwept ? palette::kSweptFloor : palette::kMissedFloor);
     };
     std::vector<Run> open;
+    constexpr int kBandRows = 16;
     for (int j = 0; j < c.ny; ++j) {
+      if (j % kBandRows == 0) {
+        for (const Run& r : open) draw(r, j);
+        open.clear();
+      }
       std::vector<Run> runs = row_runs(j);
       std::vector<Run> next;
       std::size_t a = 0;

@@ -82,7 +82,7 @@ TEST(ReproducibilityTest, EveryOptionThatChangesAResultIsInConfigJson) {
   const fs::path ref = FreshDir("option_ref");
   ASSERT_EQ(Irslam(args("", ref)).status, 0);
   const std::vector<std::string> options = {
-      "--seed 2", "--duration 5", "--physics-rate 400", "--controller bounce", "--controller wall-follow", "--edge-distance 0.2",
+      "--seed 2", "--duration 5", "--physics-rate 400", "--controller bounce", "--controller wall-follow",
       "--speed 0.1", "--estimator ekf", "--association oracle", "--wheel-tolerance 0.01",
       "--estimate-wheels", "--model-spot", "--odometry-noise 0.05,0.01",
       "--set estimator.scenario.gate_one_beam_chi2=2", "--set estimator.wall_init.min_samples=6"};

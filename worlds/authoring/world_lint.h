@@ -37,12 +37,13 @@ struct LintOptions {
   // (numerical slivers of the erosion).
   double min_region_area_m2{1e-4};
   // Clutter traps: a circle (a table or chair leg) whose free gap to a wall is at least the
-  // robot's diameter (it can drive in) but less than the diameter plus this margin. 0.3 m
-  // covers both built-in wall-hugging behaviours: the wall follower's default 0.25 m set
-  // distance plus a few centimetres of wiggle (the body's outer edge runs 0.59 m from the
-  // wall, so legs 0.6 m out stand in its path and pen it between leg and wall: issue 11's
-  // table), and the vacuum's 0.12 m edge cleaning. Legs 1.0 m out are clean.
-  double trap_margin_m{0.3};
+  // robot's diameter (it can drive in) but less than the diameter plus this margin. 0.15 m
+  // is the default vacuum controller's edge-cleaning distance (0.12 m) plus a few
+  // centimetres of wiggle: such a leg stands in the path of every edge pass along that wall
+  // and pens the robot between leg and wall. The wall follower at its default 0.25 m set
+  // distance runs its body's outer edge 0.59 m from the wall and meets legs up to about
+  // 0.6 m out (issue 11's table): lint with 0.3 m for it.
+  double trap_margin_m{0.15};
 };
 
 // Warnings in a deterministic order (kind, then location). `map` is ComputeTrueMap(world).
