@@ -53,7 +53,7 @@ std::optional<WallCandidate> FitPendingWall(const EkfSlam& filter, const Pending
                                        pending.samples[j].range_m);
   }
   const Eigen::Matrix2d P_ff =
-      c.G_x * filter.covariance() * c.G_x.transpose() + c.measurement_cov;
+      filter.ProjectedCovariance(c.G_x) + c.measurement_cov;
   c.direction_sigma_rad = std::sqrt(std::max(0.0, P_ff(1, 1)));
   const Vec2 u = UnitVector(c.wall(1));
   c.extent_min_m = std::numeric_limits<double>::infinity();

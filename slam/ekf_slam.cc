@@ -25,10 +25,16 @@ JacobianMode ParseJacobianMode(std::string_view name) {
 
 EkfSlam::EkfSlam(RobotModel robot, OdometryNoise odometry, JacobianMode mode, Pose2 start,
                  const Eigen::Matrix3d& start_covariance, double max_incidence_rad)
+    : EkfSlam(std::move(robot), odometry, mode, start, start_covariance,
+              EkfSlamOptions{max_incidence_rad, CompressedOptions{}}) {}
+
+EkfSlam::EkfSlam(RobotModel robot, OdometryNoise odometry, JacobianMode mode, Pose2 start,
+                 const Eigen::Matrix3d& start_covariance, const EkfSlamOptions& options)
     : robot_(std::move(robot)),
       odometry_(odometry),
       mode_(mode),
-      max_incidence_rad_(max_incidence_rad),
+      options_(options),
+      max_incidence_rad_(options.max_incidence_rad),
       x_(Eigen::Vector3d(start.x, start.y, WrapAngle(start.theta_rad))),
       P_(start_covariance),
       pose_prior_(x_.head<3>()) {
@@ -40,6 +46,20 @@ EkfSlam::EkfSlam(RobotModel robot, OdometryNoise odometry, JacobianMode mode, Po
     const double v = odometry_.wheel_scale_sigma_rel * odometry_.wheel_scale_sigma_rel;
     P_(3, 3) = v;
     P_(4, 4) = v;
+  }
+  if (compressed()) {
+    const CompressedOptions& c = options_.compressed;
+    if (!(c.enter_radius_m > 0.0 && c.active_radius_m >= c.enter_radius_m &&
+          c.leave_radius_m >= c.active_radius_m && c.recheck_distance_m > 0.0)) {
+      throw std::invalid_argument(
+          "EkfSlam: compressed radii must satisfy 0 < enter_radius_m <= active_radius_m <= "
+          "leave_radius_m and recheck_distance_m > 0");
+    }
+    P_AA_ = std::move(P_);
+    P_ = Eigen::MatrixXd();
+    for (int i = 0; i < robot_dim_; ++i) active_.push_back(i);
+    RebuildWhere();
+    last_check_ = Vec2{x_(0), x_(1)};
   }
 }
 
@@ -62,7 +82,6 @@ void EkfSlam::Predict(double counts_left, double counts_right) {
   const Eigen::Matrix<double, 3, 2> G = MotionJacobianCounts(pose, left, right, robot_);
   const Eigen::Matrix2d Q = OdometryCovariance(counts_left, counts_right, odometry_);
 
-  const int n = state_size();
   const int r = robot_dim_;
   Eigen::MatrixXd F_r = Eigen::MatrixXd::Identity(r, r);
   F_r.topLeftCorner<3, 3>() = F;
@@ -70,18 +89,24 @@ void EkfSlam::Predict(double counts_left, double counts_right) {
     F_r.block<3, 1>(0, 3) = G.col(0) * counts_left;
     F_r.block<3, 1>(0, 4) = G.col(1) * counts_right;
   }
-  const Eigen::MatrixXd P_rr = P_.topLeftCorner(r, r);
+  // Dense: all of P; compressed: the active part (robot slots first), and Φ ← F Φ.
+  Eigen::MatrixXd& P = compressed() ? P_AA_ : P_;
+  const int n = static_cast<int>(P.rows());
+  const Eigen::MatrixXd P_rr = P.topLeftCorner(r, r);
   Eigen::MatrixXd P_rr_next = F_r * P_rr * F_r.transpose();
   P_rr_next.topLeftCorner<3, 3>() += G * Q * G.transpose();
-  P_.topLeftCorner(r, r) = 0.5 * (P_rr_next + P_rr_next.transpose());
+  P.topLeftCorner(r, r) = 0.5 * (P_rr_next + P_rr_next.transpose());
   if (n > r) {
-    const Eigen::MatrixXd P_rm = F_r * P_.topRightCorner(r, n - r);
-    P_.topRightCorner(r, n - r) = P_rm;
-    P_.bottomLeftCorner(n - r, r) = P_rm.transpose();
+    const Eigen::MatrixXd P_rm = F_r * P.topRightCorner(r, n - r);
+    P.topRightCorner(r, n - r) = P_rm;
+    P.bottomLeftCorner(n - r, r) = P_rm.transpose();
   }
+  if (compressed() && passive_) Phi_.topRows(r) = (F_r * Phi_.topRows(r)).eval();
   x_.head<3>() = predicted;
   pose_prior_ = predicted;
   last_F_ = F;
+  Changed();
+  if (compressed()) MaybeReselect();
 }
 
 int EkfSlam::AngleIndex(const StateBlock& b) { return b.offset + b.dim - 1; }
@@ -96,7 +121,7 @@ const StateBlock* EkfSlam::Find(int id) const {
 Eigen::VectorXd EkfSlam::value(int id) const {
   const StateBlock* b = Find(id);
   if (b == nullptr) throw std::out_of_range("EkfSlam: no state with id " + std::to_string(id));
-  return x_.segment(b->offset, b->dim);
+  return mean().segment(b->offset, b->dim);
 }
 
 namespace {
@@ -162,6 +187,7 @@ BeamObservation EkfSlam::PredictBeam(int feature_id, CornerSegment segment, int 
   }
   assert(sensor >= 0 && sensor < static_cast<int>(robot_.sensors.size()));
   const SensorModel& model = robot_.sensors[sensor];
+  if (!IsActive(block->offset)) mean();  // the passive mean is current
   Eigen::Vector3d feature = Eigen::Vector3d::Zero();
   feature.head(block->dim) = x_.segment(block->offset, block->dim);
   const Eigen::Vector3d pose = x_.head<3>();
@@ -214,6 +240,22 @@ double RowDot(const BeamObservation& b, const Eigen::VectorXd& v) {
 
 Eigen::MatrixXd EkfSlam::InnovationCovariance(std::span<const BeamObservation> beams) const {
   const int m = static_cast<int>(beams.size());
+  if (compressed()) {
+    // S = H_I P_II H_Iᵀ + R over the entries I the beams touch (pose and their features).
+    std::vector<int> I = {0, 1, 2};
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, 3 + 3 * m);
+    for (int j = 0; j < m; ++j) {
+      H.row(j).head<3>() = beams[j].H_pose;
+      for (int k = 0; k < beams[j].feature_dim; ++k) {
+        H(j, static_cast<int>(I.size())) = beams[j].H_feature(k);
+        I.push_back(beams[j].feature_offset + k);
+      }
+    }
+    const int q = static_cast<int>(I.size());
+    Eigen::MatrixXd S = H.leftCols(q) * CovarianceOf(I) * H.leftCols(q).transpose();
+    for (int j = 0; j < m; ++j) S(j, j) += beams[j].R;
+    return 0.5 * (S + S.transpose());
+  }
   Eigen::MatrixXd S(m, m);
   for (int j = 0; j < m; ++j) {
     const Eigen::VectorXd Mj = PHt(P_, beams[j]);
@@ -234,6 +276,26 @@ void EkfSlam::ApplyUpdate(std::span<const BeamObservation> beams) {
   const int m = static_cast<int>(beams.size());
   if (m == 0) return;
   const int n = state_size();
+  if (compressed()) {
+    std::vector<char> need(n, 0);
+    for (const BeamObservation& b : beams) {
+      std::fill_n(need.begin() + b.feature_offset, b.feature_dim, 1);
+    }
+    EnsureActive(need);
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, active_size());
+    Eigen::VectorXd nu(m);
+    Eigen::MatrixXd R = Eigen::MatrixXd::Zero(m, m);
+    for (int j = 0; j < m; ++j) {
+      assert(beams[j].valid);
+      H.row(j).head<3>() = beams[j].H_pose;
+      H.row(j).segment(where_[beams[j].feature_offset], beams[j].feature_dim) =
+          beams[j].H_feature.head(beams[j].feature_dim);
+      nu(j) = beams[j].nu;
+      R(j, j) = beams[j].R;
+    }
+    LocalUpdate(H, nu, R);
+    return;
+  }
   Eigen::MatrixXd M(n, m);  // P Hᵀ
   Eigen::VectorXd nu(m);
   for (int j = 0; j < m; ++j) {
@@ -253,6 +315,13 @@ void EkfSlam::ApplyUpdate(std::span<const BeamObservation> beams) {
 void EkfSlam::ApplyLinearUpdate(const Eigen::MatrixXd& H, const Eigen::VectorXd& nu,
                                 const Eigen::MatrixXd& R) {
   assert(H.cols() == state_size() && H.rows() == nu.size() && R.rows() == nu.size());
+  if (compressed()) {
+    std::vector<char> need(state_size(), 0);
+    for (int j = 0; j < state_size(); ++j) need[j] = (H.col(j).array() != 0.0).any();
+    EnsureActive(need);
+    LocalUpdate(H(Eigen::all, active_), nu, R);  // H is zero off A
+    return;
+  }
   const Eigen::MatrixXd M = P_ * H.transpose();  // P Hᵀ
   Eigen::MatrixXd S = H * M + R;
   S = 0.5 * (S + S.transpose()).eval();
@@ -269,13 +338,14 @@ void EkfSlam::JosephUpdate(const Eigen::MatrixXd& M, const Eigen::MatrixXd& S,
   P_.noalias() -= K * M.transpose();
   P_ = 0.5 * (P_ + P_.transpose()).eval();
   WrapAngles();
+  Changed();
 }
 
 void EkfSlam::WrapAngles() {
   x_(2) = WrapAngle(x_(2));
   for (const StateBlock& b : blocks_) {
     const int angle = AngleIndex(b);
-    x_(angle) = WrapAngle(x_(angle));
+    if (IsActive(angle)) x_(angle) = WrapAngle(x_(angle));  // passive: at FlushPassiveMean
   }
 }
 
@@ -293,6 +363,35 @@ int EkfSlam::AddFeature(StateKind kind, const Eigen::VectorXd& value,
   const int dim = static_cast<int>(value.size());
   assert(dim == DimOf(kind));
   assert(G_x.rows() == dim && G_x.cols() == n);
+  if (compressed()) {
+    std::vector<char> need(n, 0);
+    for (int j = 0; j < n; ++j) need[j] = (G_x.col(j).array() != 0.0).any();
+    EnsureActive(need);
+    // f = g(x_A, z): P_fA = G_A P_AA, P_ff = G_A P_AA G_Aᵀ + G_z R G_zᵀ, P_fB = G_A Φ P_A₀B.
+    const Eigen::MatrixXd G_A = G_x(Eigen::all, active_);
+    const int a = active_size();
+    const Eigen::MatrixXd GP = G_A * P_AA_;
+    Eigen::MatrixXd P_ff = GP * G_A.transpose() + measurement_covariance;
+    P_ff = 0.5 * (P_ff + P_ff.transpose()).eval();
+    Eigen::MatrixXd P(a + dim, a + dim);
+    P.topLeftCorner(a, a) = P_AA_;
+    P.bottomLeftCorner(dim, a) = GP;
+    P.topRightCorner(a, dim) = GP.transpose();
+    P.bottomRightCorner(dim, dim) = P_ff;
+    P_AA_ = std::move(P);
+    if (passive_) {
+      Eigen::MatrixXd Phi(a + dim, Phi_.cols());
+      Phi.topRows(a) = Phi_;
+      Phi.bottomRows(dim) = G_A * Phi_;
+      Phi_ = std::move(Phi);
+    }
+    x_.conservativeResize(n + dim);
+    x_.tail(dim) = value;
+    for (int k = 0; k < dim; ++k) {
+      where_.push_back(static_cast<int>(active_.size()));
+      active_.push_back(n + k);
+    }
+  } else {
   const Eigen::MatrixXd GP = G_x * P_;  // dim × n
   Eigen::MatrixXd P_ff = GP * G_x.transpose() + measurement_covariance;
   P_ff = 0.5 * (P_ff + P_ff.transpose()).eval();
@@ -306,6 +405,8 @@ int EkfSlam::AddFeature(StateKind kind, const Eigen::VectorXd& value,
   P.bottomRightCorner(dim, dim) = P_ff;
   x_ = std::move(x);
   P_ = std::move(P);
+  }
+  Changed();
 
   StateBlock block;
   block.id = next_id_++;
@@ -333,8 +434,36 @@ void EkfSlam::RemoveState(int id) {
   for (int i = 0; i < n; ++i) {
     if (i < offset || i >= offset + dim) keep.push_back(i);
   }
-  x_ = x_(keep).eval();
-  P_ = P_(keep, keep).eval();
+  if (compressed()) {
+    // Marginalisation: drop the block's rows of the current representation. Active: its
+    // slots of P_AA and rows of Φ (Φ's columns are the base's and stay); passive: its base
+    // entries are left unused until the next global update.
+    const auto shift = [offset, dim](int i) { return i > offset ? i - dim : i; };
+    if (where_[offset] >= 0) {
+      const int slot = where_[offset];
+      std::vector<int> slots;
+      for (int s = 0; s < active_size(); ++s) {
+        if (s < slot || s >= slot + dim) slots.push_back(s);
+      }
+      P_AA_ = P_AA_(slots, slots).eval();
+      if (passive_) Phi_ = Phi_(slots, Eigen::all).eval();
+      active_.erase(active_.begin() + slot, active_.begin() + slot + dim);
+    } else {
+      for (int& i : passive_index_) {
+        if (i >= offset && i < offset + dim) i = -1;
+      }
+    }
+    for (int& i : active_) i = shift(i);
+    for (int& i : passive_index_) {
+      if (i >= 0) i = shift(i);
+    }
+    x_ = x_(keep).eval();
+    RebuildWhere();
+  } else {
+    x_ = x_(keep).eval();
+    P_ = P_(keep, keep).eval();
+  }
+  Changed();
   blocks_.erase(it);
   for (StateBlock& b : blocks_) {
     if (b.offset > offset) b.offset -= dim;
@@ -363,6 +492,233 @@ void EkfSlam::SetExtent(int id, double extent_min_m, double extent_max_m) {
       b.extent_max_m = extent_max_m;
     }
   }
+}
+
+// ---- Compressed representation (see ekf_slam.h) ----
+
+const Eigen::MatrixXd& EkfSlam::covariance() const {
+  if (!compressed()) return P_;
+  if (!cov_valid_) {
+    // A copy of this filter may share the cache: write a fresh one then.
+    if (!cov_cache_ || cov_cache_.use_count() > 1) cov_cache_ = std::make_shared<Eigen::MatrixXd>();
+    *cov_cache_ = AssembleCovariance();
+    cov_valid_ = true;
+  }
+  return *cov_cache_;
+}
+
+double EkfSlam::CovarianceEntry(int i, int j) const {
+  if (!compressed()) return P_(i, j);
+  const int wi = where_[i], wj = where_[j];
+  if (wi >= 0 && wj >= 0) return P_AA_(wi, wj);
+  const Eigen::MatrixXd& Z = passive_->P_AB;
+  if (wi >= 0) return Phi_.row(wi).dot(Z.col(-1 - wj));
+  if (wj >= 0) return Phi_.row(wj).dot(Z.col(-1 - wi));
+  const int bi = -1 - wi, bj = -1 - wj;
+  return passive_->P_BB(bi, bj) - Z.col(bi).dot(Psi_ * Z.col(bj));
+}
+
+Eigen::MatrixXd EkfSlam::CovarianceOf(const std::vector<int>& indices) const {
+  const int q = static_cast<int>(indices.size());
+  if (!compressed()) return P_(indices, indices);
+  bool all_active = true;
+  for (int i : indices) all_active = all_active && where_[i] >= 0;
+  if (all_active) {
+    std::vector<int> slots;
+    slots.reserve(q);
+    for (int i : indices) slots.push_back(where_[i]);
+    return P_AA_(slots, slots);
+  }
+  // Each index as a row of its "base" representation: active slot s → Φ_s (over A₀);
+  // passive b → its base column Z_b with the ψ correction.
+  Eigen::MatrixXd P(q, q);
+  for (int a = 0; a < q; ++a) {
+    for (int b = a; b < q; ++b) {
+      P(a, b) = P(b, a) = CovarianceEntry(indices[a], indices[b]);
+    }
+  }
+  return P;
+}
+
+Eigen::MatrixXd EkfSlam::CovarianceBlock(int offset, int dim) const {
+  std::vector<int> indices(dim);
+  for (int k = 0; k < dim; ++k) indices[k] = offset + k;
+  return CovarianceOf(indices);
+}
+
+Eigen::MatrixXd EkfSlam::ProjectedCovariance(const Eigen::MatrixXd& G) const {
+  assert(G.cols() == state_size());
+  std::vector<int> cols;
+  for (int j = 0; j < G.cols(); ++j) {
+    if ((G.col(j).array() != 0.0).any()) cols.push_back(j);
+  }
+  const Eigen::MatrixXd G_c = G(Eigen::all, cols);
+  Eigen::MatrixXd GPG = G_c * CovarianceOf(cols) * G_c.transpose();
+  return 0.5 * (GPG + GPG.transpose());
+}
+
+void EkfSlam::FlushPassiveMean() const {
+  // x_B ← x_B + P_BA₀ μ, then μ = 0 (μ only ever feeds x_B; ψ and Φ are unaffected).
+  mu_dirty_ = false;
+  if (!passive_) return;
+  const Eigen::VectorXd dx = passive_->P_AB.transpose() * mu_;
+  for (int b = 0; b < static_cast<int>(passive_index_.size()); ++b) {
+    if (passive_index_[b] >= 0) x_(passive_index_[b]) += dx(b);
+  }
+  mu_.setZero();
+  for (const StateBlock& b : blocks_) {
+    const int angle = AngleIndex(b);
+    if (where_[angle] < 0) x_(angle) = WrapAngle(x_(angle));
+  }
+}
+
+Eigen::MatrixXd EkfSlam::AssembleCovariance() const {
+  const int n = state_size();
+  Eigen::MatrixXd P(n, n);
+  P(active_, active_) = P_AA_;
+  if (passive_) {
+    std::vector<int> bs, xs;  // live base indices and their state indices
+    for (int b = 0; b < static_cast<int>(passive_index_.size()); ++b) {
+      if (passive_index_[b] >= 0) {
+        bs.push_back(b);
+        xs.push_back(passive_index_[b]);
+      }
+    }
+    const Eigen::MatrixXd Z = passive_->P_AB(Eigen::all, bs);   // P_A₀B
+    const Eigen::MatrixXd P_AB = Phi_ * Z;                      // Φ P_A₀B
+    Eigen::MatrixXd P_BB = passive_->P_BB(bs, bs);
+    P_BB.noalias() -= Z.transpose() * (Psi_ * Z);                // P_BB⁰ − P_BA₀ ψ P_A₀B
+    P(active_, xs) = P_AB;
+    P(xs, active_) = P_AB.transpose();
+    P(xs, xs) = 0.5 * (P_BB + P_BB.transpose());
+  }
+  return P;
+}
+
+void EkfSlam::RebuildWhere() {
+  where_.assign(state_size(), 0);
+  for (int b = 0; b < static_cast<int>(passive_index_.size()); ++b) {
+    if (passive_index_[b] >= 0) where_[passive_index_[b]] = -1 - b;
+  }
+  for (int s = 0; s < active_size(); ++s) where_[active_[s]] = s;
+}
+
+double EkfSlam::FeatureDistance(const StateBlock& b, Vec2 p) const {
+  const auto to_segment = [p](Vec2 a, Vec2 c) {
+    const Vec2 d = c - a;
+    const double len2 = Dot(d, d);
+    const double t = len2 > 0.0 ? std::clamp(Dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
+    const Vec2 e = p - (a + t * d);
+    return std::sqrt(Dot(e, e));
+  };
+  if (b.kind == StateKind::kWall) {  // as map_lines.cc draws it
+    const Eigen::Vector2d anchored = x_.segment<2>(b.offset);
+    const Eigen::Vector2d l = WallAboutOrigin(anchored, b.anchor);
+    const Vec2 u = UnitVector(l(1)), foot = b.anchor + anchored(0) * Perp(u);
+    return to_segment(foot + b.extent_min_m * u, foot + b.extent_max_m * u);
+  }
+  const Eigen::Vector3d c = x_.segment<3>(b.offset);
+  const Vec2 cp{c(0), c(1)};
+  return std::min(to_segment(cp, cp + b.extent_min_m * UnitVector(c(2))),
+                  to_segment(cp, cp + b.extent_max_m * UnitVector(c(2) + 0.5 * kPi)));
+}
+
+void EkfSlam::GlobalUpdate() {
+  if (compressed()) Rebase({});
+}
+
+void EkfSlam::Rebase(const std::vector<char>& force) {
+  mean();  // x_B current
+  Eigen::MatrixXd P = AssembleCovariance();
+  const Vec2 p{x_(0), x_(1)};
+  const int n = state_size();
+  std::vector<char> active(n, 0);
+  std::fill_n(active.begin(), robot_dim_, 1);
+  for (const StateBlock& b : blocks_) {
+    bool on = !IsMapFeature(b);  // clones and axis directions are always active
+    for (int k = 0; k < b.dim && !on && !force.empty(); ++k) on = force[b.offset + k] != 0;
+    if (!on) on = FeatureDistance(b, p) <= options_.compressed.active_radius_m;
+    if (on) std::fill_n(active.begin() + b.offset, b.dim, 1);
+  }
+  active_.clear();
+  std::vector<int> passive;
+  for (int i = 0; i < n; ++i) (active[i] ? active_ : passive).push_back(i);
+  P_AA_ = P(active_, active_);
+  const int a = active_size();
+  if (passive.empty()) {
+    passive_.reset();
+    Phi_.resize(0, 0);
+    Psi_.resize(0, 0);
+    mu_.resize(0);
+  } else {
+    auto base = std::make_shared<PassiveBase>();
+    base->P_BB = P(passive, passive);
+    base->P_AB = P(active_, passive);
+    passive_ = std::move(base);
+    Phi_.setIdentity(a, a);
+    Psi_.setZero(a, a);
+    mu_.setZero(a);
+  }
+  mu_dirty_ = false;
+  passive_index_ = std::move(passive);
+  RebuildWhere();
+  cov_cache_ = std::make_shared<Eigen::MatrixXd>(std::move(P));
+  cov_valid_ = true;
+  last_check_ = p;
+  ++global_updates_;
+}
+
+void EkfSlam::EnsureActive(const std::vector<char>& need) {
+  for (int i = 0; i < state_size(); ++i) {
+    if (need[i] && where_[i] < 0) {
+      Rebase(need);
+      return;
+    }
+  }
+}
+
+void EkfSlam::MaybeReselect() {
+  const Vec2 p{x_(0), x_(1)};
+  const Vec2 d = p - last_check_;
+  const CompressedOptions& c = options_.compressed;
+  if (Dot(d, d) < c.recheck_distance_m * c.recheck_distance_m) return;
+  last_check_ = p;
+  mean();
+  for (const StateBlock& b : blocks_) {
+    if (!IsMapFeature(b)) continue;
+    const double distance = FeatureDistance(b, p);
+    if (IsActive(b.offset) ? distance > c.leave_radius_m : distance <= c.enter_radius_m) {
+      Rebase({});
+      return;
+    }
+  }
+}
+
+void EkfSlam::LocalUpdate(const Eigen::MatrixXd& H_A, const Eigen::VectorXd& nu,
+                          const Eigen::MatrixXd& R) {
+  const Eigen::MatrixXd M = P_AA_ * H_A.transpose();  // P_AA H_Aᵀ
+  Eigen::MatrixXd S = H_A * M + R;
+  S = 0.5 * (S + S.transpose()).eval();
+  const auto ldlt = S.ldlt();
+  const Eigen::MatrixXd K = ldlt.solve(M.transpose()).transpose();  // K_A = M S⁻¹
+  const Eigen::VectorXd dx = K * nu;
+  for (int s = 0; s < active_size(); ++s) x_(active_[s]) += dx(s);
+  if (passive_) {
+    // Before Φ's own update: L = H Φ; ψ += Lᵀ S⁻¹ L; μ += Lᵀ S⁻¹ ν; Φ ← Φ − K L.
+    const Eigen::MatrixXd L = H_A * Phi_;
+    const Eigen::MatrixXd W = ldlt.solve(L);  // S⁻¹ L
+    Psi_.noalias() += L.transpose() * W;
+    mu_.noalias() += W.transpose() * nu;
+    mu_dirty_ = true;
+    Phi_.noalias() -= K * L;
+  }
+  // Joseph form as in JosephUpdate.
+  const Eigen::MatrixXd KS_minus_M = K * S - M;
+  P_AA_.noalias() += KS_minus_M * K.transpose();
+  P_AA_.noalias() -= K * M.transpose();
+  P_AA_ = 0.5 * (P_AA_ + P_AA_.transpose()).eval();
+  WrapAngles();
+  Changed();
 }
 
 }  // namespace irslam::slam

@@ -17,8 +17,27 @@
 // built from the propagated (prior) positions, and evaluates H at the robot's prior
 // x̂_{k|k−1} and each feature's first estimate. Means, residuals and F_u always use the
 // latest estimate.
+//
+// Compressed representation (EkfSlamOptions::compressed, Guivant & Nebot 2001; see
+// docs/compressed_ekf.md). The same estimate, at a per-step cost that does not grow with the
+// map: the state is split into an active part A (robot states, pose clones, axis directions
+// and the map features whose observed extent lies within `active_radius_m` of the estimated
+// pose) and a passive part B. Local steps touch only A, O(n_A²), and gather their effect on B
+// relative to the cross covariance P_A₀B of the last global update:
+//   P_AB = Φ P_A₀B,   P_BB = P_BB⁰ − P_BA₀ ψ P_A₀B,   x_B = x_B⁰ + P_BA₀ μ,
+//   predict: Φ ← F Φ;   update (H zero on B): ψ += (HΦ)ᵀ S⁻¹ (HΦ), μ += (HΦ)ᵀ S⁻¹ ν,
+//   Φ ← Φ − K_A (HΦ);   augmentation f = g(x_A, z): Φ_f = G_A Φ.
+// A global update (O(n_B² n_A)) evaluates these, re-chooses A and restarts Φ = I, ψ = 0,
+// μ = 0. It happens when a step touches B (a beam, a linear update or an augmentation with
+// non-zero columns there), when a passive feature comes within `enter_radius_m` or an active
+// one leaves `leave_radius_m` (checked every `recheck_distance_m` of travel), and when the
+// whole covariance() is read. mean() of B needs only x_B ← x_B + P_BA₀ μ (O(n_B n_A), once
+// after each update that is read); CovarianceEntry/CovarianceOf read single entries of B
+// from the formulas above without a global update. P_BB⁰ and P_A₀B are immutable and shared
+// between copies (a hypothesis branch copies O(n_A²) + O(n), not P).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -96,11 +115,33 @@ inline bool IsMapFeature(const StateBlock& b) {
          b.kind == StateKind::kConvexCorner;
 }
 
+// The compressed representation (see the top of this file). Any choice of radii gives the
+// same estimate; they move cost between local steps (n_A²) and global updates (n_B² n_A).
+struct CompressedOptions {
+  bool enabled{false};
+  // Made active at a global update: the IR reach (0.8 m range + 0.17 m rim) plus about 1 m
+  // of travel.
+  double active_radius_m{2.0};
+  // A passive feature this close starts a global update (before a beam can touch it).
+  double enter_radius_m{1.25};
+  // An active feature this far starts a global update (A would otherwise only grow).
+  double leave_radius_m{3.0};
+  // Travel of the estimated pose between two checks of the radii.
+  double recheck_distance_m{0.25};
+};
+
+struct EkfSlamOptions {
+  double max_incidence_rad{kDefaultMaxIncidenceRad};
+  CompressedOptions compressed;
+};
+
 class EkfSlam {
  public:
   EkfSlam(RobotModel robot, OdometryNoise odometry, JacobianMode mode, Pose2 start,
           const Eigen::Matrix3d& start_covariance = Eigen::Matrix3d::Zero(),
           double max_incidence_rad = kDefaultMaxIncidenceRad);
+  EkfSlam(RobotModel robot, OdometryNoise odometry, JacobianMode mode, Pose2 start,
+          const Eigen::Matrix3d& start_covariance, const EkfSlamOptions& options);
 
   // Propagates the pose by one encoder interval.
   void Predict(double counts_left, double counts_right);
@@ -139,10 +180,26 @@ class EkfSlam {
   const std::vector<StateBlock>& blocks() const { return blocks_; }
 
   int state_size() const { return static_cast<int>(x_.size()); }
-  const Eigen::VectorXd& mean() const { return x_; }
-  const Eigen::MatrixXd& covariance() const { return P_; }
+  // The current mean (compressed: applies the passive part's pending correction first).
+  const Eigen::VectorXd& mean() const {
+    if (mu_dirty_) FlushPassiveMean();
+    return x_;
+  }
+  // The whole current covariance (compressed: assembled, O(n² n_A) after a change; prefer
+  // CovarianceEntry/CovarianceOf/CovarianceBlock for a few entries). The reference stays valid
+  // until the next call on this filter.
+  const Eigen::MatrixXd& covariance() const;
+  // P(i, j), P(I, I) and the block P(offset:offset+dim, same) without a global update.
+  double CovarianceEntry(int i, int j) const;
+  Eigen::MatrixXd CovarianceOf(const std::vector<int>& indices) const;
+  Eigen::MatrixXd CovarianceBlock(int offset, int dim) const;
+  // G P Gᵀ for G (k × state_size()) from the entries of G's non-zero columns only.
+  Eigen::MatrixXd ProjectedCovariance(const Eigen::MatrixXd& G) const;
   Pose2 pose() const { return {x_(0), x_(1), x_(2)}; }
-  Eigen::Matrix3d pose_covariance() const { return P_.topLeftCorner<3, 3>(); }
+  Eigen::Matrix3d pose_covariance() const {
+    return compressed() ? Eigen::Matrix3d(P_AA_.topLeftCorner<3, 3>())
+                        : Eigen::Matrix3d(P_.topLeftCorner<3, 3>());
+  }
   // Robot states: the pose (3), then the wheel radius errors (ε_L, ε_R) when estimated.
   int robot_dim() const { return robot_dim_; }
   // x̂_{k|k−1}: the latest propagated pose (FEJ linearisation point of the robot).
@@ -152,7 +209,37 @@ class EkfSlam {
   JacobianMode mode() const { return mode_; }
   const RobotModel& robot() const { return robot_; }
 
+  bool compressed() const { return options_.compressed.enabled; }
+  const EkfSlamOptions& options() const { return options_; }
+  // Compressed: entries of the active part and global updates performed so far (0 if dense).
+  int active_size() const { return static_cast<int>(active_.size()); }
+  int global_updates() const { return global_updates_; }
+  bool IsActive(int index) const { return !compressed() || where_[index] >= 0; }
+  // Compressed: performs a global update now (and re-chooses A); dense: nothing.
+  void GlobalUpdate();
+
  private:
+  // The immutable passive part of the last global update, shared between copies.
+  struct PassiveBase {
+    Eigen::MatrixXd P_BB;  // n_B⁰ × n_B⁰
+    Eigen::MatrixXd P_AB;  // n_A⁰ × n_B⁰ (rows: the active slots of that global update)
+  };
+
+  // Compressed internals.
+  void FlushPassiveMean() const;
+  Eigen::MatrixXd AssembleCovariance() const;
+  // Global update; the blocks with an entry flagged in `force` (size n, may be empty) are
+  // made active whatever their distance.
+  void Rebase(const std::vector<char>& force);
+  // Global update first if an index flagged in `need` (size n) is passive.
+  void EnsureActive(const std::vector<char>& need);
+  void MaybeReselect();
+  double FeatureDistance(const StateBlock& b, Vec2 p) const;
+  void LocalUpdate(const Eigen::MatrixXd& H_A, const Eigen::VectorXd& nu,
+                   const Eigen::MatrixXd& R);
+  void RebuildWhere();
+  void Changed() { cov_valid_ = false; }
+
   // The update given M = P Hᵀ and S = H P Hᵀ + R: gain, mean, Joseph-form covariance.
   void JosephUpdate(const Eigen::MatrixXd& M, const Eigen::MatrixXd& S, const Eigen::VectorXd& nu);
   void WrapAngles();
@@ -160,9 +247,24 @@ class EkfSlam {
   RobotModel robot_;
   OdometryNoise odometry_;
   JacobianMode mode_;
+  EkfSlamOptions options_;
   double max_incidence_rad_;
-  Eigen::VectorXd x_;
-  Eigen::MatrixXd P_;
+  mutable Eigen::VectorXd x_;  // compressed: x_B lags by P_BA₀ μ while mu_dirty_
+  Eigen::MatrixXd P_;          // dense only
+  // Compressed only.
+  std::vector<int> active_;         // active slot → state index (robot states first)
+  std::vector<int> passive_index_;  // passive base index → state index (−1: removed)
+  std::vector<int> where_;          // state index → slot (≥ 0) or −1 − passive base index
+  Eigen::MatrixXd P_AA_;            // current, n_A × n_A
+  Eigen::MatrixXd Phi_;             // n_A × n_A⁰
+  Eigen::MatrixXd Psi_;             // n_A⁰ × n_A⁰
+  mutable Eigen::VectorXd mu_;      // n_A⁰
+  mutable bool mu_dirty_{false};
+  std::shared_ptr<const PassiveBase> passive_;  // null: no passive part
+  mutable std::shared_ptr<Eigen::MatrixXd> cov_cache_;
+  mutable bool cov_valid_{false};
+  Vec2 last_check_;
+  int global_updates_{0};
   std::vector<StateBlock> blocks_;
   Eigen::Vector3d pose_prior_;
   Eigen::Matrix3d last_F_{Eigen::Matrix3d::Identity()};

@@ -9,7 +9,7 @@ EkfSlam MakeFilter(const EstimatorDef& def, double max_incidence_rad) {
     throw std::invalid_argument("estimator: robot has no IR sensors");
   }
   return EkfSlam(def.robot, def.odometry, def.jacobians, def.start, def.start_covariance,
-                 max_incidence_rad);
+                 EkfSlamOptions{max_incidence_rad, def.compressed});
 }
 
 }  // namespace irslam::slam

@@ -23,6 +23,9 @@ struct EstimatorDef {
   Eigen::Matrix3d start_covariance{Eigen::Matrix3d::Zero()};  // the start pose is known
   double oracle_gate_chi2{10.83};  // 10.83 = χ²₁(0.999): per-beam gate of oracle updates
   double max_incidence_rad{kDefaultMaxIncidenceRad};
+  // The filter's representation (ekf_slam.h): compressed gives the dense filter's estimate
+  // at a cost that does not grow with the map (tests/slam/ekf_compressed_test.cc).
+  CompressedOptions compressed;
   WallInitOptions wall_init;
   bool oracle_corners{true};       // initialise right-angle corners from a mapped wall
   RectilinearOptions rectilinear;  // the rectilinear prior (both associations)

@@ -22,13 +22,13 @@ std::vector<MapFeature> MapOfFilter(const EkfSlam& filter) {
       const Eigen::Matrix2d J = WallAboutOriginJacobian(line(1), b.anchor);
       f.params.head<2>() = line;
       f.covariance.topLeftCorner<2, 2>() =
-          J * filter.covariance().block<2, 2>(b.offset, b.offset) * J.transpose();
+          J * filter.CovarianceBlock(b.offset, 2) * J.transpose();
       const double shift = Dot(UnitVector(line(1)), b.anchor);
       f.extent_min += shift;
       f.extent_max += shift;
     } else {
       f.params = filter.mean().segment<3>(b.offset);
-      f.covariance = filter.covariance().block<3, 3>(b.offset, b.offset);
+      f.covariance = filter.CovarianceBlock(b.offset, 3);
     }
     out.push_back(f);
   }

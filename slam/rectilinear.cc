@@ -41,7 +41,7 @@ int RectilinearPrior::Apply(EkfSlam& filter) {
     if (b == nullptr) continue;
     const int angle = EkfSlam::AngleIndex(*b);
     const double phi = filter.mean()(angle);
-    const double phi_sigma = std::sqrt(std::max(0.0, filter.covariance()(angle, angle)));
+    const double phi_sigma = std::sqrt(std::max(0.0, filter.CovarianceEntry(angle, angle)));
     std::optional<FamilyTest> best;
     for (int family : families_) {
       const StateBlock* a = filter.Find(family);
@@ -50,8 +50,9 @@ int RectilinearPrior::Apply(EkfSlam& filter) {
       FamilyTest t;
       t.family_id = family;
       t.deviation_rad = QuarterDeviation(WrapAngle(phi - filter.mean()(alpha)));
-      const Eigen::MatrixXd& P = filter.covariance();
-      t.variance = std::max(0.0, P(angle, angle) + P(alpha, alpha) - 2.0 * P(angle, alpha));
+      t.variance = std::max(0.0, filter.CovarianceEntry(angle, angle) +
+                                     filter.CovarianceEntry(alpha, alpha) -
+                                     2.0 * filter.CovarianceEntry(angle, alpha));
       t.log_on = std::log(options_.on_axis_prior) +
                  LogNormal(t.deviation_rad, t.variance + sigma_t * sigma_t);
       if (!best || t.log_on > best->log_on) best = t;

@@ -50,7 +50,7 @@ bool MapsAgree(const ScenarioBranch& a, const ScenarioBranch& b, const ScenarioO
       Eigen::VectorXd d = fa.mean().segment(x.offset, x.dim) - other;
       d(x.dim - 1) = WrapAngle(d(x.dim - 1));
       const double gate = x.kind == StateKind::kWall ? o.merge_wall_chi2 : o.merge_corner_chi2;
-      const Eigen::MatrixXd P = fa.covariance().block(x.offset, x.offset, x.dim, x.dim);
+      const Eigen::MatrixXd P = fa.CovarianceBlock(x.offset, x.dim);
       if (MahalanobisOfDifference(d, P) <= gate) {
         used[j] = true;
         matched = true;

@@ -50,7 +50,7 @@ int FuseCoincidentLines(ScenarioBranch& branch, const ScenarioOptions& o) {
       // came from exactly, so that part of Δ can have no variance at all.
       const double sigma = 1e-5;
       const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * sigma * sigma;
-      const Eigen::Matrix2d S = H * f.covariance() * H.transpose() + R;
+      const Eigen::Matrix2d S = f.ProjectedCovariance(H) + R;
       const Eigen::LDLT<Eigen::Matrix2d> ldlt(S);
       if (ldlt.info() != Eigen::Success || (ldlt.vectorD().array() <= 0.0).any()) continue;
       if (delta.dot(ldlt.solve(delta)) > o.merge_wall_chi2) continue;
