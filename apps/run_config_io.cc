@@ -239,6 +239,18 @@ const std::vector<Field>& Schema() {
     f.push_back(Integer("estimator.rectilinear.max_families",
                         [](RunConfig& c) -> int& { return c.rectilinear.max_families; }, 0, 16, "axis families"));
 
+    // The filter's representation (slam/ekf_slam.h: compressed gives the dense estimate).
+    f.push_back(Flag("estimator.compressed.enabled",
+                     [](RunConfig& c) -> bool& { return c.compressed_filter.enabled; }));
+    auto C = [&f](const char* key, auto ref, const char* what) {
+      f.push_back(Number(std::string("estimator.compressed.") + key, ref, 0.01, 100.0, what));
+    };
+    C("active_radius_m", [](RunConfig& c) -> double& { return c.compressed_filter.active_radius_m; }, "metres");
+    C("enter_radius_m", [](RunConfig& c) -> double& { return c.compressed_filter.enter_radius_m; }, "metres");
+    C("leave_radius_m", [](RunConfig& c) -> double& { return c.compressed_filter.leave_radius_m; }, "metres");
+    C("recheck_distance_m", [](RunConfig& c) -> double& { return c.compressed_filter.recheck_distance_m; },
+      "metres");
+
     // Scenario based data association (SPEC §5.5): every threshold.
 #define IRSLAM_SCENARIO_NUMBER(name, lo, hi, what) \
   f.push_back(Number("estimator.scenario." #name, [](RunConfig& c) -> double& { return c.scenario.name; }, lo, hi, what))

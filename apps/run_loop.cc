@@ -89,6 +89,7 @@ slam::EstimatorDef MakeEstimatorDef(const worlds::World& world, const RunConfig&
   def.scenario = config.scenario;
   def.wall_init = config.wall_init;
   def.rectilinear = config.rectilinear;
+  def.compressed = config.compressed_filter;
   return def;
 }
 

@@ -89,6 +89,8 @@ struct RunConfig {
   slam::WallInitOptions wall_init{};
   // The rectilinear prior (slam/rectilinear.h), both associations.
   slam::RectilinearOptions rectilinear{};
+  // The filter's representation (slam/ekf_slam.h): compressed or dense, the same estimate.
+  slam::CompressedOptions compressed_filter{slam::EstimatorDef{}.compressed};
 };
 
 // Upper triangle of a symmetric 3×3 covariance: xx, xy, xθ, yy, yθ, θθ.

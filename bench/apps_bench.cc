@@ -52,7 +52,9 @@ double ThreadCpuSeconds() {
 // iteration), in simulated seconds per CPU second of the loop's thread (less noisy than wall
 // time on a shared machine). Counters: each world's factor and `worst_over_rectangle`, the
 // smallest apartment/rectangle ratio (issue 14 wants ≥ 0.5, and ≥ 1500× for scenario).
-void BM_ApartmentsOverRectangle(benchmark::State& state, std::string association) {
+// `filter`: "dense" | "compressed" (slam/ekf_slam.h; the same estimate).
+void BM_ApartmentsOverRectangle(benchmark::State& state, std::string association,
+                                std::string filter) {
   const std::vector<std::string> names = {"rectangle", "apartments/r2v_07343bab_complex",
                                           "apartments/r2v_04427c4f_complex",
                                           "apartments/r2v_01d1a3c5_typical"};
@@ -64,6 +66,7 @@ void BM_ApartmentsOverRectangle(benchmark::State& state, std::string association
   config.duration_s = 600.0;
   config.estimator = irslam::app::EstimatorKind::kFej;
   config.association = irslam::app::ParseAssociationKind(association);
+  config.compressed_filter.enabled = filter == "compressed";
   std::vector<double> cpu_s(names.size(), 0.0);
   for (auto _ : state) {
     for (std::size_t k = 0; k < worlds.size(); ++k) {
@@ -83,9 +86,15 @@ void BM_ApartmentsOverRectangle(benchmark::State& state, std::string association
   }
   state.counters["worst_over_rectangle"] = worst;
 }
-BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, oracle, std::string("oracle"))
+BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, oracle_dense, std::string("oracle"), std::string("dense"))
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
-BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, scenario, std::string("scenario"))
+BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, oracle_compressed, std::string("oracle"),
+                  std::string("compressed"))
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, scenario_dense, std::string("scenario"), std::string("dense"))
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, scenario_compressed, std::string("scenario"),
+                  std::string("compressed"))
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 // Issue 14: `irslam mc` with 1 and with 2 threads on the same 20 runs (rectangle, fej, 120 s

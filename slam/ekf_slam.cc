@@ -49,11 +49,11 @@ EkfSlam::EkfSlam(RobotModel robot, OdometryNoise odometry, JacobianMode mode, Po
   }
   if (compressed()) {
     const CompressedOptions& c = options_.compressed;
-    if (!(c.enter_radius_m > 0.0 && c.active_radius_m >= c.enter_radius_m &&
-          c.leave_radius_m >= c.active_radius_m && c.recheck_distance_m > 0.0)) {
-      throw std::invalid_argument(
-          "EkfSlam: compressed radii must satisfy 0 < enter_radius_m <= active_radius_m <= "
-          "leave_radius_m and recheck_distance_m > 0");
+    // Any positive radii give the same estimate (enter ≤ active ≤ leave keeps global
+    // updates rare); they only move cost.
+    if (!(c.enter_radius_m > 0.0 && c.active_radius_m > 0.0 && c.leave_radius_m > 0.0 &&
+          c.recheck_distance_m > 0.0)) {
+      throw std::invalid_argument("EkfSlam: compressed radii and recheck distance must be > 0");
     }
     P_AA_ = std::move(P_);
     P_ = Eigen::MatrixXd();

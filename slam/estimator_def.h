@@ -24,8 +24,9 @@ struct EstimatorDef {
   double oracle_gate_chi2{10.83};  // 10.83 = χ²₁(0.999): per-beam gate of oracle updates
   double max_incidence_rad{kDefaultMaxIncidenceRad};
   // The filter's representation (ekf_slam.h): compressed gives the dense filter's estimate
-  // at a cost that does not grow with the map (tests/slam/ekf_compressed_test.cc).
-  CompressedOptions compressed;
+  // (to rounding: tests/slam/ekf_compressed_test.cc) at a cost that does not grow with the
+  // map; `compressed.enabled = false` runs the dense reference.
+  CompressedOptions compressed{.enabled = true};
   WallInitOptions wall_init;
   bool oracle_corners{true};       // initialise right-angle corners from a mapped wall
   RectilinearOptions rectilinear;  // the rectilinear prior (both associations)
