@@ -238,9 +238,53 @@ double RowDot(const BeamObservation& b, const Eigen::VectorXd& v) {
 
 }  // namespace
 
+namespace {
+
+// The compressed local update given M = P_AA H_Aᵀ, S = H_A P_AA H_Aᵀ + R and L = H_A Φ
+// (empty without a passive part): Φ, ψ, μ and P_AA (Joseph form as in JosephUpdate) in
+// place; returns the active part's mean increment K_A ν.
+Eigen::VectorXd CompressedCore(const Eigen::MatrixXd& M, const Eigen::MatrixXd& S,
+                               const Eigen::MatrixXd& L, const Eigen::VectorXd& nu,
+                               Eigen::MatrixXd& P_AA, Eigen::MatrixXd& Phi, Eigen::MatrixXd& Psi,
+                               Eigen::VectorXd& mu) {
+  const auto ldlt = S.ldlt();
+  const Eigen::MatrixXd K = ldlt.solve(M.transpose()).transpose();  // K_A = M S⁻¹
+  if (L.size() > 0) {
+    // With L = H Φ (Φ before this update): ψ += Lᵀ S⁻¹ L; μ += Lᵀ S⁻¹ ν; Φ ← Φ − K L.
+    const Eigen::MatrixXd W = ldlt.solve(L);  // S⁻¹ L
+    Psi.noalias() += L.transpose() * W;
+    mu.noalias() += W.transpose() * nu;
+    Phi.noalias() -= K * L;
+  }
+  const Eigen::MatrixXd KS_minus_M = K * S - M;
+  P_AA.noalias() += KS_minus_M * K.transpose();
+  P_AA.noalias() -= K * M.transpose();
+  P_AA = 0.5 * (P_AA + P_AA.transpose()).eval();
+  return K * nu;
+}
+
+}  // namespace
+
 Eigen::MatrixXd EkfSlam::InnovationCovariance(std::span<const BeamObservation> beams) const {
   const int m = static_cast<int>(beams.size());
   if (compressed()) {
+    bool all_active = true;
+    for (const BeamObservation& b : beams) all_active = all_active && where_[b.feature_offset] >= 0;
+    if (all_active) {  // the dense formula on P_AA, features at their active slots
+      Eigen::MatrixXd S(m, m);
+      for (int j = 0; j < m; ++j) {
+        BeamObservation bj = beams[j];
+        bj.feature_offset = where_[bj.feature_offset];
+        const Eigen::VectorXd Mj = PHt(P_AA_, bj);
+        for (int i = 0; i < m; ++i) {
+          BeamObservation bi = beams[i];
+          bi.feature_offset = where_[bi.feature_offset];
+          S(i, j) = RowDot(bi, Mj);
+        }
+        S(j, j) += beams[j].R;
+      }
+      return 0.5 * (S + S.transpose());
+    }
     // S = H_I P_II H_Iᵀ + R over the entries I the beams touch (pose and their features).
     std::vector<int> I = {0, 1, 2};
     Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, 3 + 3 * m);
@@ -282,18 +326,37 @@ void EkfSlam::ApplyUpdate(std::span<const BeamObservation> beams) {
       std::fill_n(need.begin() + b.feature_offset, b.feature_dim, 1);
     }
     EnsureActive(need);
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, active_size());
+    // As the dense path, on P_AA with the features at their active slots; L = H Φ by rows.
+    std::vector<BeamObservation> local(beams.begin(), beams.end());
+    for (BeamObservation& b : local) b.feature_offset = where_[b.feature_offset];
+    Eigen::MatrixXd M(active_size(), m);
     Eigen::VectorXd nu(m);
-    Eigen::MatrixXd R = Eigen::MatrixXd::Zero(m, m);
     for (int j = 0; j < m; ++j) {
-      assert(beams[j].valid);
-      H.row(j).head<3>() = beams[j].H_pose;
-      H.row(j).segment(where_[beams[j].feature_offset], beams[j].feature_dim) =
-          beams[j].H_feature.head(beams[j].feature_dim);
-      nu(j) = beams[j].nu;
-      R(j, j) = beams[j].R;
+      assert(local[j].valid);
+      M.col(j) = PHt(P_AA_, local[j]);
+      nu(j) = local[j].nu;
     }
-    LocalUpdate(H, nu, R);
+    Eigen::MatrixXd S(m, m);
+    for (int j = 0; j < m; ++j) {
+      for (int i = 0; i < m; ++i) S(i, j) = RowDot(local[i], M.col(j));
+      S(j, j) += local[j].R;
+    }
+    S = 0.5 * (S + S.transpose()).eval();
+    Eigen::MatrixXd L;
+    if (passive_) {
+      L.resize(m, Phi_.cols());
+      for (int j = 0; j < m; ++j) {
+        const BeamObservation& b = local[j];
+        L.row(j) = b.H_pose * Phi_.topRows<3>();
+        L.row(j).noalias() +=
+            b.H_feature.head(b.feature_dim) * Phi_.middleRows(b.feature_offset, b.feature_dim);
+      }
+    }
+    const Eigen::VectorXd dx = CompressedCore(M, S, L, nu, P_AA_, Phi_, Psi_, mu_);
+    for (int s = 0; s < active_size(); ++s) x_(active_[s]) += dx(s);
+    if (passive_) mu_dirty_ = true;
+    WrapAngles();
+    Changed();
     return;
   }
   Eigen::MatrixXd M(n, m);  // P Hᵀ
@@ -699,26 +762,14 @@ void EkfSlam::LocalUpdate(const Eigen::MatrixXd& H_A, const Eigen::VectorXd& nu,
   const Eigen::MatrixXd M = P_AA_ * H_A.transpose();  // P_AA H_Aᵀ
   Eigen::MatrixXd S = H_A * M + R;
   S = 0.5 * (S + S.transpose()).eval();
-  const auto ldlt = S.ldlt();
-  const Eigen::MatrixXd K = ldlt.solve(M.transpose()).transpose();  // K_A = M S⁻¹
-  const Eigen::VectorXd dx = K * nu;
+  Eigen::MatrixXd L;
+  if (passive_) L = H_A * Phi_;
+  const Eigen::VectorXd dx = CompressedCore(M, S, L, nu, P_AA_, Phi_, Psi_, mu_);
   for (int s = 0; s < active_size(); ++s) x_(active_[s]) += dx(s);
-  if (passive_) {
-    // Before Φ's own update: L = H Φ; ψ += Lᵀ S⁻¹ L; μ += Lᵀ S⁻¹ ν; Φ ← Φ − K L.
-    const Eigen::MatrixXd L = H_A * Phi_;
-    const Eigen::MatrixXd W = ldlt.solve(L);  // S⁻¹ L
-    Psi_.noalias() += L.transpose() * W;
-    mu_.noalias() += W.transpose() * nu;
-    mu_dirty_ = true;
-    Phi_.noalias() -= K * L;
-  }
-  // Joseph form as in JosephUpdate.
-  const Eigen::MatrixXd KS_minus_M = K * S - M;
-  P_AA_.noalias() += KS_minus_M * K.transpose();
-  P_AA_.noalias() -= K * M.transpose();
-  P_AA_ = 0.5 * (P_AA_ + P_AA_.transpose()).eval();
+  if (passive_) mu_dirty_ = true;
   WrapAngles();
   Changed();
 }
+
 
 }  // namespace irslam::slam
