@@ -5,6 +5,8 @@
 #include <limits>
 #include <set>
 
+#include <Eigen/Cholesky>
+
 #include "slam/feature_init.h"
 #include "slam/range_noise.h"
 #include "slam/range_prediction.h"
@@ -52,9 +54,25 @@ std::optional<WallCandidate> FitPendingWall(const EkfSlam& filter, const Pending
                          RangeVariance(filter.robot().sensors[pending.samples[j].sensor],
                                        pending.samples[j].range_m);
   }
-  const Eigen::Matrix2d P_ff =
-      filter.ProjectedCovariance(c.G_x) + c.measurement_cov;
+  // The joint covariance of the fit (without its measurement part) and the current pose:
+  // G = [G_x; E_pose], G P Gᵀ = [[G_x P G_xᵀ, P_fp], [P_pf, P_pp]].
+  Eigen::MatrixXd G(5, filter.state_size());
+  G.topRows<2>() = c.G_x;
+  G.bottomRows<3>().setZero();
+  G.bottomRows<3>().leftCols<3>().setIdentity();
+  const Eigen::MatrixXd joint = filter.ProjectedCovariance(G);
+  const Eigen::Matrix2d P_ff = joint.topLeftCorner<2, 2>() + c.measurement_cov;
   c.direction_sigma_rad = std::sqrt(std::max(0.0, P_ff(1, 1)));
+  // σ_φ given the robot's current pose: P_φφ − P_φp P_pp⁻¹ P_pφ.
+  const Eigen::Matrix3d P_pp = joint.bottomRightCorner<3, 3>();
+  const Eigen::RowVector3d P_phi_p = joint.block<1, 3>(1, 2);
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(P_pp + 1e-15 * Eigen::Matrix3d::Identity());
+  double relative_var = P_ff(1, 1);
+  if (ldlt.info() == Eigen::Success && ldlt.isPositive() && P_pp.trace() > 1e-18) {
+    const Eigen::Vector3d gain = ldlt.solve(P_phi_p.transpose());
+    if (gain.allFinite()) relative_var -= P_phi_p.dot(gain);
+  }
+  c.relative_direction_sigma_rad = std::sqrt(std::clamp(relative_var, 0.0, P_ff(1, 1)));
   const Vec2 u = UnitVector(c.wall(1));
   c.extent_min_m = std::numeric_limits<double>::infinity();
   c.extent_max_m = -std::numeric_limits<double>::infinity();
@@ -69,7 +87,7 @@ bool WallCandidateReady(const WallCandidate& candidate, const PendingWall& pendi
                         const WallInitOptions& options) {
   return static_cast<int>(pending.samples.size()) >= options.min_samples &&
          candidate.extent_max_m - candidate.extent_min_m >= options.min_spread_m &&
-         candidate.direction_sigma_rad <= options.max_direction_sigma_rad;
+         candidate.relative_direction_sigma_rad <= options.max_direction_sigma_rad;
 }
 
 int AddWall(EkfSlam& filter, const WallCandidate& candidate) {

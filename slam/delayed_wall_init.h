@@ -7,7 +7,15 @@
 //   (r_w, φ_w) = TLS(p_1..p_m)
 //   G_x = Σ_j ∂TLS/∂p_j · ∂p_j/∂x_{c_j}   (clone columns),   G_z R G_zᵀ = Σ_j g_j g_jᵀ R_j
 //   with g_j = ∂TLS/∂p_j · u(β_j),  R_j = (σ_rel z_j)².
-//   Ready when σ_φ = √(P_ff)_{φφ} ≤ max_direction_sigma_rad and enough samples are in.
+//   Ready when the direction is known relative to the robot — σ_φ|pose, the φ entry of P_ff
+//   conditioned on the robot's current pose (P_ff − P_fp P_pp⁻¹ P_pf), is at most
+//   max_direction_sigma_rad — and enough samples are in. The condition asks what SPEC §5.4
+//   asks of the fit (that the window's geometry fixes the wall's direction, not a two-beam
+//   snapshot's tens of degrees); the robot's own heading uncertainty, which the wall shares
+//   with the robot, is no reason to wait: it is carried in the joint covariance either way,
+//   and waiting for it to shrink would wait for ever when nothing else can shrink it — with
+//   wheel-radius states the absolute heading σ passes 5° on a long run in open floor, and
+//   then no wall was ever added again (docs/estimator_extensions.md).
 #pragma once
 
 #include <optional>
@@ -46,7 +54,8 @@ struct WallCandidate {
   Eigen::Vector2d wall;                // (r_w, φ_w)
   Eigen::MatrixXd G_x;                 // 2 × state size
   Eigen::Matrix2d measurement_cov;     // G_z R G_zᵀ
-  double direction_sigma_rad{0.0};
+  double direction_sigma_rad{0.0};           // √(P_ff)_{φφ}: absolute, pose included
+  double relative_direction_sigma_rad{0.0};  // σ_φ conditioned on the current robot pose
   double extent_min_m{0.0}, extent_max_m{0.0};  // hit points along u(φ_w)
   Vec2 centroid;                       // of the hit points: the anchor of the wall's state
 };

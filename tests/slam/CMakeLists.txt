@@ -6,6 +6,7 @@ irslam_test(NAME slam_test
   SOURCES
     chi_square_test.cc
     corner_model_test.cc
+    delayed_wall_init_test.cc
     ekf_compressed_test.cc
     ekf_slam_test.cc
     feature_init_test.cc
