@@ -89,6 +89,9 @@ void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
       ->check(NumberIn(kWheelToleranceBounds))->capture_default_str();
   BindFlag(sub, o, "--estimate-wheels", [](RunConfig& c) -> bool& { return c.estimate_wheels; },
            "The estimator estimates each wheel's radius error (prior sigma: --wheel-tolerance)");
+  Bind(sub, o, "--contact-slip", [](RunConfig& c) -> double& { return c.contact_slip_sigma_rel; },
+       "Relative sigma of the wheels' counts while the bumper is pressed (one scale error per contact episode; 0: not modelled)")
+      ->check(NumberIn(kContactSlipBounds))->capture_default_str();
   BindFlag(sub, o, "--model-spot", [](RunConfig& c) -> bool& { return c.model_spot; },
            "The estimator models the IR spot (nearest of its fan of rays) instead of one ray");
   sub->add_option("--odometry-noise", o.odometry_noise,

@@ -172,6 +172,9 @@ const std::vector<Field>& Schema() {
                        [](RunConfig& c, const std::string& n) { c.association = ParseAssociationKind(n); }));
     f.push_back(Flag("estimator.model_spot", [](RunConfig& c) -> bool& { return c.model_spot; }));
     f.push_back(Flag("estimator.estimate_wheels", [](RunConfig& c) -> bool& { return c.estimate_wheels; }));
+    f.push_back(Number("estimator.contact_slip_sigma_rel",
+                       [](RunConfig& c) -> double& { return c.contact_slip_sigma_rel; }, 0.0, 10.0,
+                       "relative sigma of the counts while the bumper is pressed"));
     // The odometry noise: "calibrated" (this build's constants for the mode, shown) or given.
     f.push_back({"estimator.odometry_noise",
                  [](const RunConfig& c) {

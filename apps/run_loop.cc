@@ -86,6 +86,7 @@ slam::EstimatorDef MakeEstimatorDef(const worlds::World& world, const RunConfig&
   def.odometry = config.odometry_noise.value_or(
       config.estimate_wheels ? kCalibratedWhiteOdometryNoise : kCalibratedOdometryNoise);
   if (config.estimate_wheels) def.odometry.wheel_scale_sigma_rel = config.wheel_radius_tolerance_rel;
+  def.odometry.contact_slip_sigma_rel = config.contact_slip_sigma_rel;
   def.scenario = config.scenario;
   def.wall_init = config.wall_init;
   def.rectilinear = config.rectilinear;
@@ -144,7 +145,10 @@ RunResult Run(const worlds::World& world, const RunConfig& config, const StepObs
     const engine::TruthFrame& truth = sim.truth();
 
     dead_reckoning->Predict(frame.ticks_left, frame.ticks_right);
-    if (estimator) estimator->Predict(frame.ticks_left, frame.ticks_right);
+    if (estimator) {
+      estimator->SetBumper(frame.bumper);
+      estimator->Predict(frame.ticks_left, frame.ticks_right);
+    }
     if (frame.has_scan()) {
       labels.assign(frame.ranges.size(), {});
       std::vector<int>& scan_labels = result.scan_labels.emplace_back(frame.ranges.size(), -2);

@@ -80,6 +80,11 @@ struct RunConfig {
   // white part of the count error (kCalibratedWhiteOdometryNoise) unless odometry_noise is
   // set.
   bool estimate_wheels{false};
+  // While the bumper is pressed the estimator gives each wheel's counts of the contact
+  // episode one unknown common scale error of this σ (slam/contact_slip.h): pinned against
+  // a wall, wheels turn and the body does not. 0.5: a full slip (no motion at all) is a 2σ
+  // event. 0: contact not modelled.
+  double contact_slip_sigma_rel{0.5};
   engine::ControllerDef controller{};
   EstimatorKind estimator{EstimatorKind::kNone};
   AssociationKind association{AssociationKind::kOracle};

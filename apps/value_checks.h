@@ -45,6 +45,8 @@ inline constexpr Bounds kEdgeDistanceBounds{0.1, 0.6, "edge-cleaning distance in
 inline constexpr Bounds kSpeedBounds{0.02, 0.3, "cruise speed in m/s"};
 // Relative σ of each wheel's true radius: up to 5 % (a worn or mismatched tyre).
 inline constexpr Bounds kWheelToleranceBounds{0.0, 0.05, "relative wheel radius sigma"};
+// While the bumper is pressed: σ of one scale error per contact episode, up to 10× the counts.
+inline constexpr Bounds kContactSlipBounds{0.0, 10.0, "relative sigma of the counts while the bumper is pressed"};
 // σ_u = a_u·|u| + b_u (counts): a_u up to 100 % of the count, b_u up to 100 counts.
 inline constexpr Bounds kOdometryNoiseABounds{0.0, 1.0, "odometry noise a_u (sigma per count)"};
 inline constexpr Bounds kOdometryNoiseBBounds{0.0, 100.0, "odometry noise b_u in counts"};

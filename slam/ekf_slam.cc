@@ -64,6 +64,11 @@ EkfSlam::EkfSlam(RobotModel robot, OdometryNoise odometry, JacobianMode mode, Po
 }
 
 void EkfSlam::Predict(double counts_left, double counts_right) {
+  Predict(counts_left, counts_right, Eigen::Matrix2d::Zero());
+}
+
+void EkfSlam::Predict(double counts_left, double counts_right,
+                      const Eigen::Matrix2d& extra_count_covariance) {
   // With estimated wheel radius errors the wheels travelled as if they had counted
   // u·(1 + ε): the motion model takes those effective counts, and
   //   ∂x'/∂ε_L = ∂x'/∂u_L · u_L,  ∂x'/∂ε_R = ∂x'/∂u_R · u_R,  ε constant.
@@ -80,7 +85,8 @@ void EkfSlam::Predict(double counts_left, double counts_right) {
     F = MotionJacobianPose(pose, left, right, robot_);
   }
   const Eigen::Matrix<double, 3, 2> G = MotionJacobianCounts(pose, left, right, robot_);
-  const Eigen::Matrix2d Q = OdometryCovariance(counts_left, counts_right, odometry_);
+  const Eigen::Matrix2d Q =
+      OdometryCovariance(counts_left, counts_right, odometry_) + extra_count_covariance;
 
   const int r = robot_dim_;
   Eigen::MatrixXd F_r = Eigen::MatrixXd::Identity(r, r);

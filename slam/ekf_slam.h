@@ -145,6 +145,10 @@ class EkfSlam {
 
   // Propagates the pose by one encoder interval.
   void Predict(double counts_left, double counts_right);
+  // … with `extra_count_covariance` (counts², left/right) added to the odometry's Q for this
+  // interval: the wheel slip of a contact episode (slam/contact_slip.h).
+  void Predict(double counts_left, double counts_right,
+               const Eigen::Matrix2d& extra_count_covariance);
 
   // Linearises one beam on feature `feature_id` (segment ignored for walls).
   BeamObservation PredictBeam(int feature_id, CornerSegment segment, int sensor,

@@ -44,6 +44,10 @@ class Estimator {
   virtual ~Estimator() = default;
   virtual std::string_view name() const = 0;  // "none", "ekf", "fej"
   virtual void Predict(std::int32_t ticks_left, std::int32_t ticks_right) = 0;
+  // The bumper's state over the encoder interval the next Predict describes (the robot's own
+  // sensor): while pressed the wheels may slip against what the robot pushes
+  // (slam/contact_slip.h). Estimators that do not model it ignore it.
+  virtual void SetBumper(bool /*pressed*/) {}
   // One scan: one reading per sensor, in sensor order. `oracle` holds the ground-truth labels
   // for oracle association and is null otherwise.
   virtual void Update(const std::vector<RangeReading>& scan,

@@ -15,6 +15,7 @@ OracleEkf::OracleEkf(const EstimatorDef& def, OracleTopology topology)
     : def_(def),
       topology_(std::move(topology)),
       filter_(MakeFilter(def, def.max_incidence_rad)),
+      slip_(def.odometry.contact_slip_sigma_rel),
       rectilinear_(def.rectilinear) {}
 
 std::string_view OracleEkf::name() const {
@@ -22,7 +23,7 @@ std::string_view OracleEkf::name() const {
 }
 
 void OracleEkf::Predict(std::int32_t ticks_left, std::int32_t ticks_right) {
-  filter_.Predict(ticks_left, ticks_right);
+  filter_.Predict(ticks_left, ticks_right, slip_.Next(bumper_, ticks_left, ticks_right));
   odometer_m_ += std::abs(IncrementFromCounts(ticks_left, ticks_right, def_.robot).ds_m);
 }
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "slam/ekf_slam.h"
+#include "slam/contact_slip.h"
 #include "slam/estimator.h"
 #include "slam/estimator_def.h"
 
@@ -37,6 +38,7 @@ class OracleEkf final : public Estimator {
 
   std::string_view name() const override;
   void Predict(std::int32_t ticks_left, std::int32_t ticks_right) override;
+  void SetBumper(bool pressed) override { bumper_ = pressed; }
   // Throws std::invalid_argument when oracle is null or sizes differ from the sensor count.
   void Update(const std::vector<RangeReading>& scan,
               const std::vector<OracleLabel>* oracle) override;
@@ -60,6 +62,8 @@ class OracleEkf final : public Estimator {
   EstimatorDef def_;
   OracleTopology topology_;
   EkfSlam filter_;
+  ContactSlip slip_;
+  bool bumper_{false};
   RectilinearPrior rectilinear_;
   std::map<int, Association> associations_;  // true wall id → feature (segment)
   std::map<int, PendingWall> pending_;       // true wall id → delayed initialisation

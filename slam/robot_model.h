@@ -75,6 +75,9 @@ struct OdometryNoise {
   // ρ σ_uL σ_uR. Common-mode error (both wheels slip alike) moves the robot along its
   // path and turns it little; independent wheels (ρ = 0) turn it the most.
   double correlation{0.0};
+  // While the bumper is pressed: σ_s of one unknown scale error per wheel common to the
+  // contact episode (slam/contact_slip.h); 0: contact is not modelled.
+  double contact_slip_sigma_rel{0.0};
 };
 
 }  // namespace irslam::slam

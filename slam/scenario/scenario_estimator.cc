@@ -44,7 +44,7 @@ void Validate(const ScenarioOptions& o) {
 }  // namespace
 
 ScenarioEstimator::ScenarioEstimator(const EstimatorDef& def)
-    : def_(def), options_(def.scenario) {
+    : def_(def), options_(def.scenario), slip_(def.odometry.contact_slip_sigma_rel) {
   Validate(options_);
   def_.wall_init.min_spread_m = std::max(def_.wall_init.min_spread_m, options_.track_min_spread_m);
   branches_.emplace_back(MakeFilter(def, options_.max_incidence_rad),
@@ -56,13 +56,14 @@ std::string_view ScenarioEstimator::name() const {
 }
 
 void ScenarioEstimator::Predict(std::int32_t ticks_left, std::int32_t ticks_right) {
-  PredictBranches(ticks_left, ticks_right);
+  PredictBranches(ticks_left, ticks_right, slip_.Next(bumper_, ticks_left, ticks_right));
 }
 
-void ScenarioEstimator::PredictBranches(std::int32_t ticks_left, std::int32_t ticks_right) {
-  log_.push_back(LoggedPredict{ticks_left, ticks_right});
+void ScenarioEstimator::PredictBranches(std::int32_t ticks_left, std::int32_t ticks_right,
+                                        const Eigen::Matrix2d& slip) {
+  log_.push_back(LoggedPredict{ticks_left, ticks_right, slip});
   odometer_m_ += std::abs(IncrementFromCounts(ticks_left, ticks_right, def_.robot).ds_m);
-  for (ScenarioBranch& b : branches_) b.filter.Predict(ticks_left, ticks_right);
+  for (ScenarioBranch& b : branches_) b.filter.Predict(ticks_left, ticks_right, slip);
 }
 
 void ScenarioEstimator::Update(const std::vector<RangeReading>& scan,
@@ -207,7 +208,7 @@ void ScenarioEstimator::DropAmbiguousBeamAndReplay() {
     odometer_m_ = root_odometer_m_;
     for (const LogEntry& e : log) {
       if (const auto* p = std::get_if<LoggedPredict>(&e)) {
-        PredictBranches(p->left, p->right);
+        PredictBranches(p->left, p->right, p->slip);
       } else {
         const auto& s = std::get<LoggedScan>(e);
         ProcessScan(s.scan, s.index);

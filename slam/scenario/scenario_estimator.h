@@ -20,6 +20,7 @@
 #include <variant>
 #include <vector>
 
+#include "slam/contact_slip.h"
 #include "slam/estimator.h"
 #include "slam/estimator_def.h"
 #include "slam/scenario/branch.h"
@@ -36,6 +37,7 @@ class ScenarioEstimator final : public Estimator {
 
   std::string_view name() const override;
   void Predict(std::int32_t ticks_left, std::int32_t ticks_right) override;
+  void SetBumper(bool pressed) override { bumper_ = pressed; }
   // `oracle` is ignored: scenario association never sees ground truth.
   void Update(const std::vector<RangeReading>& scan,
               const std::vector<OracleLabel>* oracle) override;
@@ -59,6 +61,7 @@ class ScenarioEstimator final : public Estimator {
  private:
   struct LoggedPredict {
     std::int32_t left, right;
+    Eigen::Matrix2d slip;  // the contact episode's extra count covariance (contact_slip.h)
   };
   struct LoggedScan {
     std::vector<RangeReading> scan;
@@ -66,7 +69,8 @@ class ScenarioEstimator final : public Estimator {
   };
   using LogEntry = std::variant<LoggedPredict, LoggedScan>;
 
-  void PredictBranches(std::int32_t ticks_left, std::int32_t ticks_right);
+  void PredictBranches(std::int32_t ticks_left, std::int32_t ticks_right,
+                       const Eigen::Matrix2d& slip);
   void ProcessScan(const std::vector<RangeReading>& scan, std::int64_t scan_index);
   // The committed branch becomes the root that replays start from (moved, not copied).
   void StartFromRoot(std::int64_t scan_index);
@@ -83,6 +87,8 @@ class ScenarioEstimator final : public Estimator {
   ScenarioOptions options_;
   std::vector<ScenarioBranch> branches_;  // best first
   double odometer_m_{0.0};
+  ContactSlip slip_;
+  bool bumper_{false};
 
   // Sequential commit bookkeeping: the state of the last commit and what came after it.
   std::vector<ScenarioBranch> root_;  // empty or one branch

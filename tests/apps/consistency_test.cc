@@ -1,5 +1,7 @@
 // Filter consistency over Monte Carlo runs in the Box2D loop (issue 3, SPEC §6): FEJ's pose
 // ANEES lies inside the two-sided 95 % band of χ²_{3N}/N; the standard EKF's is reported.
+#include <cstdio>
+
 #include <gtest/gtest.h>
 
 #include "apps/monte_carlo.h"
@@ -33,6 +35,35 @@ TEST(ConsistencyTest, FejPoseAneesOverFiftyRunsLiesInTheChiSquareBand) {
   std::printf("pose ANEES over 50 runs x 120 s: FEJ %.2f (%.0f%% of steps in band), standard EKF %.2f (%.0f%%)\n",
               fej.pose.mean, 100 * fej.pose.in_band_fraction, ekf.pose.mean,
               100 * ekf.pose.in_band_fraction);
+}
+
+// The vacuum controller bumps and, jammed in a corner, turns its wheels while the body stays
+// (`irslam run worlds/l_room.json --seed 1000`: pinned for 5 s at t = 90 s while turning in
+// place, dead reckoning's heading error grew by 81°). With the bumper-aware slip
+// model (slam/contact_slip.h) the oracle FEJ filter stays in the band over 20 runs of
+// 300 s; without it the same runs are overconfident by two orders of magnitude (measured
+// 292), which shows the check can see the failure it is about.
+MonteCarloResult RunVacuum(double contact_slip_sigma_rel) {
+  const worlds::World world = worlds::LoadWorld(std::string(IRSLAM_SOURCE_DIR) + "/worlds/l_room.json");
+  RunConfig config;
+  config.seed = 1000;
+  config.duration_s = 300.0;
+  config.controller.kind = "vacuum";
+  config.estimator = EstimatorKind::kFej;
+  config.association = AssociationKind::kOracle;
+  config.contact_slip_sigma_rel = contact_slip_sigma_rel;
+  return RunMonteCarlo(world, worlds::ComputeTrueMap(world), config, 20, 0);
+}
+
+TEST(ConsistencyTest, VacuumDrivingWithBumpsStaysInTheBandWhenContactSlipIsModelled) {
+  const MonteCarloResult with_slip = RunVacuum(RunConfig{}.contact_slip_sigma_rel);
+  EXPECT_TRUE(with_slip.pose.band.Contains(with_slip.pose.mean))
+      << "FEJ ANEES " << with_slip.pose.mean << " outside [" << with_slip.pose.band.lower << ", "
+      << with_slip.pose.band.upper << "]";
+  const MonteCarloResult without = RunVacuum(0.0);
+  EXPECT_GT(without.pose.mean, 10.0 * with_slip.pose.band.upper);
+  std::printf("vacuum, L-room, 20 runs x 300 s: FEJ pose ANEES %.2f with contact slip, %.2f without\n",
+              with_slip.pose.mean, without.pose.mean);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@ irslam_warnings(irslam_slam_synthetic)
 irslam_test(NAME slam_test
   SOURCES
     chi_square_test.cc
+    contact_slip_test.cc
     corner_model_test.cc
     delayed_wall_init_test.cc
     ekf_compressed_test.cc
