@@ -127,55 +127,65 @@ double CoverageTracker::Visit(Vec2 p) {
   return added * cell_area_m2_;
 }
 
-CoverageMetrics EvaluateCoverage(const worlds::World& world, const std::vector<StepRecord>& steps,
-                                 const TrapWindowDef& traps, CoverageGrid* grid) {
-  CoverageTracker tracker(world);
-  CoverageMetrics m;
-  m.reachable_floor_m2 = tracker.reachable_m2();
-  m.free_floor_m2 = tracker.floor().free_area_m2;
+CoverageEvaluator::CoverageEvaluator(const worlds::World& world, const TrapWindowDef& traps)
+    : traps_(traps), tracker_(world) {
+  m_.reachable_floor_m2 = tracker_.reachable_m2();
+  m_.free_floor_m2 = tracker_.floor().free_area_m2;
+}
 
-  // Per whole second of the run: new floor, bump onsets, in-place turning.
-  const double duration_s = steps.empty() ? 0.0 : steps.back().time_s;
-  const auto seconds = static_cast<std::size_t>(std::ceil(duration_s)) + 1;
-  std::vector<double> new_m2(seconds, 0.0), pivot_s(seconds, 0.0);
-  std::vector<int> bumps(seconds, 0);
-  // Positions every 0.1 s for the confinement test, with prefix sums for window means.
-  std::vector<Vec2> samples;
-  std::vector<Vec2> prefix{{0.0, 0.0}};
-  double next_sample_s = 0.0;
-  int bump_total = 0;
-  bool was_bumped = false;
-  for (std::size_t k = 0; k < steps.size(); ++k) {
-    const StepRecord& s = steps[k];
-    const auto bin = std::min(seconds - 1, static_cast<std::size_t>(std::max(0.0, std::floor(s.time_s - 1e-9))));
-    new_m2[bin] += tracker.Visit(s.truth.translation());
-    if (s.time_s >= next_sample_s - 1e-9) {
-      samples.push_back(s.truth.translation());
-      prefix.push_back(prefix.back() + s.truth.translation());
-      next_sample_s += 0.1;
-    }
-    const double f = tracker.fraction();
-    if (!m.time_to_50_s && f >= 0.5) m.time_to_50_s = s.time_s;
-    if (!m.time_to_90_s && f >= 0.9) m.time_to_90_s = s.time_s;
-    if (s.bumper && !was_bumped) {
-      ++bumps[bin];
-      ++bump_total;
-    }
-    was_bumped = s.bumper;
-    if (k > 0) {
-      const double dt = s.time_s - steps[k - 1].time_s;
-      if (dt > 0.0) {
-        const double speed = Distance(s.truth.translation(), steps[k - 1].truth.translation()) / dt;
-        const double turn = std::abs(WrapAngle(s.truth.theta_rad - steps[k - 1].truth.theta_rad)) / dt;
-        if (speed < traps.pivot_max_speed_m_s && turn > traps.pivot_min_turn_rad_s) {
-          pivot_s[bin] += dt;
-          m.in_place_turning_s += dt;
-        }
+void CoverageEvaluator::Add(const StepRecord& s) {
+  // Per whole second of the run: new floor, bump onsets, in-place turning (the times are
+  // increasing, so a step's second is never past the last one's: the bins only grow).
+  const auto bin = static_cast<std::size_t>(std::max(0.0, std::floor(s.time_s - 1e-9)));
+  if (bin >= new_m2_.size()) {
+    new_m2_.resize(bin + 1, 0.0);
+    pivot_s_.resize(bin + 1, 0.0);
+    bumps_.resize(bin + 1, 0);
+  }
+  new_m2_[bin] += tracker_.Visit(s.truth.translation());
+  if (s.time_s >= next_sample_s_ - 1e-9) {
+    samples_.push_back(s.truth.translation());
+    prefix_.push_back(prefix_.back() + s.truth.translation());
+    next_sample_s_ += 0.1;
+  }
+  const double f = tracker_.fraction();
+  if (!m_.time_to_50_s && f >= 0.5) m_.time_to_50_s = s.time_s;
+  if (!m_.time_to_90_s && f >= 0.9) m_.time_to_90_s = s.time_s;
+  if (s.bumper && !was_bumped_) {
+    ++bumps_[bin];
+    ++bump_total_;
+  }
+  was_bumped_ = s.bumper;
+  if (started_) {
+    const double dt = s.time_s - last_time_s_;
+    if (dt > 0.0) {
+      const double speed = Distance(s.truth.translation(), last_truth_.translation()) / dt;
+      const double turn = std::abs(WrapAngle(s.truth.theta_rad - last_truth_.theta_rad)) / dt;
+      if (speed < traps_.pivot_max_speed_m_s && turn > traps_.pivot_min_turn_rad_s) {
+        pivot_s_[bin] += dt;
+        m_.in_place_turning_s += dt;
       }
     }
   }
-  m.floor_coverage_fraction = tracker.fraction();
-  m.bumps_per_minute = duration_s > 0.0 ? bump_total / (duration_s / 60.0) : 0.0;
+  started_ = true;
+  last_time_s_ = s.time_s;
+  last_truth_ = s.truth;
+}
+
+CoverageMetrics CoverageEvaluator::Finish(CoverageGrid* grid) const {
+  CoverageMetrics m = m_;
+  const TrapWindowDef& traps = traps_;
+  const std::vector<Vec2>& samples = samples_;
+  const std::vector<Vec2>& prefix = prefix_;
+  const double duration_s = started_ ? last_time_s_ : 0.0;
+  const auto seconds = static_cast<std::size_t>(std::ceil(duration_s)) + 1;
+  std::vector<double> new_m2 = new_m2_, pivot_s = pivot_s_;
+  std::vector<int> bumps = bumps_;
+  new_m2.resize(std::max(seconds, new_m2.size()), 0.0);
+  pivot_s.resize(new_m2.size(), 0.0);
+  bumps.resize(new_m2.size(), 0);
+  m.floor_coverage_fraction = tracker_.fraction();
+  m.bumps_per_minute = duration_s > 0.0 ? bump_total_ / (duration_s / 60.0) : 0.0;
 
   // Sliding windows of whole seconds.
   const auto w = static_cast<std::size_t>(std::llround(traps.window_s));
@@ -215,8 +225,15 @@ CoverageMetrics EvaluateCoverage(const worlds::World& world, const std::vector<S
       }
     }
   }
-  if (grid) *grid = tracker.grid();
+  if (grid) *grid = tracker_.grid();
   return m;
+}
+
+CoverageMetrics EvaluateCoverage(const worlds::World& world, const std::vector<StepRecord>& steps,
+                                 const TrapWindowDef& traps, CoverageGrid* grid) {
+  CoverageEvaluator evaluator(world, traps);
+  for (const StepRecord& s : steps) evaluator.Add(s);
+  return evaluator.Finish(grid);
 }
 
 }  // namespace irslam::app

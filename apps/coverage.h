@@ -104,6 +104,35 @@ struct CoverageMetrics {
   double in_place_turning_s{0.0};    // time turning in place over the whole run
 };
 
+// Coverage of a run one step at a time, in order, without keeping the steps: per second of
+// the run its new floor, bump onsets and in-place turning, and the true position every 0.1 s
+// (16 B each, for the trap windows' confinement test: 0.6 MB per simulated hour).
+// Finish() gives what EvaluateCoverage gives for the steps added (EvaluateCoverage is this
+// class).
+class CoverageEvaluator {
+ public:
+  explicit CoverageEvaluator(const worlds::World& world, const TrapWindowDef& traps = {});
+  void Add(const StepRecord& s);
+  // `grid`, when given, receives the final grid (for the overlay).
+  CoverageMetrics Finish(CoverageGrid* grid = nullptr) const;
+
+ private:
+  TrapWindowDef traps_;
+  CoverageTracker tracker_;
+  CoverageMetrics m_;
+  std::vector<double> new_m2_, pivot_s_;
+  std::vector<int> bumps_;
+  // Positions every 0.1 s for the confinement test, with prefix sums for window means.
+  std::vector<Vec2> samples_;
+  std::vector<Vec2> prefix_{{0.0, 0.0}};
+  double next_sample_s_{0.0};
+  int bump_total_{0};
+  bool was_bumped_{false};
+  bool started_{false};
+  double last_time_s_{0.0};
+  Pose2 last_truth_;
+};
+
 // Coverage of a run from its true path and bumper record. `grid`, when given, receives the
 // final grid (for the overlay).
 CoverageMetrics EvaluateCoverage(const worlds::World& world, const std::vector<StepRecord>& steps,

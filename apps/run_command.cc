@@ -276,6 +276,12 @@ int RunCommand(const RunOptions& options) {
   OutputFile trajectory_file(dir / "trajectory.csv");
   OutputFile map_file(dir / "map.json");
   OutputFile config_file(dir / "config.json");
+  // The steps are streamed, not kept: each is written to trajectory.csv and the TUM files
+  // (under their temporary names) and summed into the metrics as the run goes, so memory
+  // does not grow with the duration.
+  TrajectoryCsvWriter trajectory_rows(trajectory_file, world.robot.sensors.size());
+  TumWriter tum_rows(dir);
+  StepMetrics step_metrics(world);
   std::unique_ptr<OutputFile> png_file;
   if (!o.png_path.empty()) {
     CheckWritableFile(o.png_path, o.overwrite);
@@ -336,9 +342,13 @@ int RunCommand(const RunOptions& options) {
   StepObserver observer;
   render::FrameClock clock(o.fps, o.speedup);
   std::int64_t frame_index = 0;
-  if (pngs || video) {
+  {
     observer = [&](const StepView& view) {
-      if (!clock.Due(view.sim.time_s())) return;
+      trajectory_rows.Add(view.step);
+      tum_rows.Add(view.step);
+      step_metrics.Add(view.step);
+      if (scenes) scenes->Add(view.step);
+      if (!(pngs || video) || !clock.Due(view.sim.time_s())) return;
       const render::Image& image = renderer->Draw(scenes->Build(view, o.speedup));
       if (pngs) {
         char name[32];
@@ -369,7 +379,7 @@ int RunCommand(const RunOptions& options) {
       result = Run(world, config, observer, [&](double f) {
         bar.Update(f);
         if (g_interrupted) throw Interrupted{f * config.duration_s};
-      });
+      }, {}, StepStorage::kStream);
     } catch (const Interrupted& stop) {
       bar.Finish();
       std::fprintf(stderr,
@@ -388,9 +398,9 @@ int RunCommand(const RunOptions& options) {
     png_file->Write({reinterpret_cast<const char*>(png.data()), png.size()});
   }
 
-  const RunMetrics metrics = ComputeMetrics(world, true_map, config, result);
+  const RunMetrics metrics = ComputeMetrics(world, true_map, config, result, step_metrics);
   WriteMetrics(metrics_file, metrics);
-  WriteTrajectoryCsv(trajectory_file, result, world.robot.sensors.size());
+  trajectory_rows.Finish();
   WriteMapJson(map_file, result, config);
   config_file.Write(RunConfigText(config, run.world_path, world));
   // Names are given when everything is written, metrics.json last: a directory whose
@@ -401,7 +411,7 @@ int RunCommand(const RunOptions& options) {
   map_file.Commit();
   config_file.Commit();
   WriteTiming(dir / "timing.json", metrics);
-  WriteTumTrajectories(dir, result);
+  tum_rows.Commit();
   if (png_file) png_file->Commit();
   if (video) {
     if (std::rename(video_temporary.c_str(), o.video_path.c_str()) != 0) {

@@ -95,7 +95,8 @@ slam::EstimatorDef MakeEstimatorDef(const worlds::World& world, const RunConfig&
 }
 
 RunResult Run(const worlds::World& world, const RunConfig& config, const StepObserver& observer,
-              const std::function<void(double)>& progress, const RunPlugins& plugins) {
+              const std::function<void(double)>& progress, const RunPlugins& plugins,
+              StepStorage storage) {
   const auto wall_start = std::chrono::steady_clock::now();
   engine::SimulationDef sim_def;
   sim_def.physics_rate_hz = config.physics_rate_hz;
@@ -135,7 +136,8 @@ RunResult Run(const worlds::World& world, const RunConfig& config, const StepObs
 
   const double frame_dt_s = 1.0 / world.robot.encoder_rate_hz;
   const auto num_frames = static_cast<std::int64_t>(std::llround(config.duration_s / frame_dt_s));
-  result.steps.reserve(static_cast<std::size_t>(num_frames));
+  const bool keep_steps = storage == StepStorage::kKeep;
+  if (keep_steps) result.steps.reserve(static_cast<std::size_t>(num_frames));
 
   SensorFrame frame;  // the controller sees the previous frame's readings
   std::vector<slam::OracleLabel> labels;
@@ -189,10 +191,12 @@ RunResult Run(const worlds::World& world, const RunConfig& config, const StepObs
     record.ticks_right = frame.ticks_right;
     record.bumper = frame.bumper;
     record.ranges = frame.ranges;
-    result.steps.push_back(std::move(record));
+    ++result.step_count;
+    if (keep_steps) result.steps.push_back(std::move(record));
+    const StepRecord& step = keep_steps ? result.steps.back() : record;
     if (estimator) result.hypotheses_max = std::max(result.hypotheses_max, estimator->hypotheses());
 
-    if (observer) observer(StepView{sim, *dead_reckoning, estimator.get(), result.steps});
+    if (observer) observer(StepView{sim, *dead_reckoning, estimator.get(), step, result.steps});
     if (progress && (k % 1000 == 0 || k + 1 == num_frames)) {
       progress(static_cast<double>(k + 1) / static_cast<double>(num_frames));
     }

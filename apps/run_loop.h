@@ -120,17 +120,26 @@ struct StepRecord {
   std::vector<RangeReading> ranges;  // empty when no scan completed in this interval
 };
 
-// Called after every step with the live state, e.g. to draw frames.
+// Called after every step with the live state, e.g. to draw frames or to write the step.
 struct StepView {
   const engine::Simulation& sim;
   const slam::Estimator& dead_reckoning;
   const slam::Estimator* slam;  // null when the estimator is "none"
+  const StepRecord& step;       // this step
+  // The steps so far, this one last, when the run keeps them (StepStorage::kKeep); else empty.
   const std::vector<StepRecord>& steps;
 };
+
+// What a run keeps of its steps: all of them in RunResult::steps (kKeep; about 260 B per
+// step, 94 MB per simulated hour at 100 Hz), or none (kStream: the observer gets each step
+// and writes or accumulates what it needs — `irslam run` writes trajectory.csv and the TUM
+// files and sums the metrics as it goes, so its memory does not grow with the duration).
+enum class StepStorage { kKeep, kStream };
 using StepObserver = std::function<void(const StepView&)>;
 
 struct RunResult {
-  std::vector<StepRecord> steps;
+  std::vector<StepRecord> steps;  // every step (StepStorage::kKeep), else empty
+  std::int64_t step_count{0};     // steps run
   std::vector<slam::MapFeature> map;  // the estimator's final map (empty for "none")
   std::vector<bool> wall_seen;        // per true wall: hit by a valid beam
   // Per true wall: where valid beams hit it, as sorted disjoint intervals [t0, t1] (metres
@@ -176,7 +185,7 @@ inline constexpr double kSeenHalfWidth_m = 0.05;
 RunResult Run(const worlds::World& world, const RunConfig& config,
               const StepObserver& observer = {},
               const std::function<void(double)>& progress = {},
-              const RunPlugins& plugins = {});
+              const RunPlugins& plugins = {}, StepStorage storage = StepStorage::kKeep);
 
 // The estimator definition the run uses: the robot's calibration as a real robot knows it
 // (wheel geometry, sensor mounts) and the calibrated odometry noise.

@@ -90,12 +90,29 @@ slam::TrueMapRef MakeTrueMapRef(
   return ref;
 }
 
+StepMetrics::StepMetrics(const worlds::World& world) : coverage_(world) {}
+
+void StepMetrics::Add(const StepRecord& s) {
+  odometry_.Add({s.time_s, s.truth, s.dead_reckoning, ToMatrix(s.dead_reckoning_cov)});
+  estimate_.Add({s.time_s, s.truth, s.estimate, ToMatrix(s.estimate_cov)});
+  coverage_.Add(s);
+  last_time_s_ = s.time_s;
+}
+
 RunMetrics ComputeMetrics(const worlds::World& world, const worlds::TrueMap& true_map,
                           const RunConfig& config, const RunResult& result) {
+  StepMetrics steps(world);
+  for (const StepRecord& s : result.steps) steps.Add(s);
+  return ComputeMetrics(world, true_map, config, result, steps);
+}
+
+RunMetrics ComputeMetrics(const worlds::World& world, const worlds::TrueMap& true_map,
+                          const RunConfig& config, const RunResult& result,
+                          const StepMetrics& steps) {
   RunMetrics m;
   m.world = world.name;
   m.seed = config.seed;
-  m.duration_s = result.steps.empty() ? 0.0 : result.steps.back().time_s;
+  m.duration_s = steps.steps() == 0 ? 0.0 : steps.last_time_s_;
   m.physics_steps = result.physics_steps;
   m.wall_time_s = result.wall_time_s;
   m.realtime_factor = result.wall_time_s > 0 ? m.duration_s / result.wall_time_s : 0.0;
@@ -110,18 +127,10 @@ RunMetrics ComputeMetrics(const worlds::World& world, const worlds::TrueMap& tru
     if (result.wall_seen[i]) seen_length += true_map.walls[i].length_m();
   }
   m.boundary_seen_fraction = total_length > 0 ? seen_length / total_length : 0.0;
-  m.coverage = EvaluateCoverage(world, result.steps);
-
-  std::vector<slam::TrajectorySample> dr, est;
-  dr.reserve(result.steps.size());
-  est.reserve(result.steps.size());
-  for (const StepRecord& s : result.steps) {
-    dr.push_back({s.time_s, s.truth, s.dead_reckoning, ToMatrix(s.dead_reckoning_cov)});
-    est.push_back({s.time_s, s.truth, s.estimate, ToMatrix(s.estimate_cov)});
-  }
-  m.odometry = slam::EvaluateTrajectory(dr, kAneesSkip_s);
+  m.coverage = steps.coverage_.Finish();
+  m.odometry = steps.odometry_.Finish();
   if (config.estimator != EstimatorKind::kNone || result.estimator_plugged) {
-    m.slam = slam::EvaluateTrajectory(est, kAneesSkip_s);
+    m.slam = steps.estimate_.Finish();
     m.estimator = result.estimator_plugged ? result.estimator_name : std::string(Name(config.estimator));
     // A plugged estimator associates beams its own way.
     m.association = result.estimator_plugged ? "own" : std::string(Name(config.association));

@@ -59,6 +59,28 @@ slam::TrueMapRef MakeTrueMapRef(
     const std::vector<bool>& corner_seen,
     const std::vector<std::vector<std::pair<double, double>>>& wall_seen_intervals = {});
 
+// What the metrics need of a run's steps, accumulated one step at a time (a run that
+// streams its steps keeps none of them): the trajectory sums of dead reckoning and of the
+// estimate, and the coverage.
+class StepMetrics {
+ public:
+  explicit StepMetrics(const worlds::World& world);
+  void Add(const StepRecord& s);
+  std::int64_t steps() const { return odometry_.samples(); }
+
+ private:
+  friend RunMetrics ComputeMetrics(const worlds::World&, const worlds::TrueMap&, const RunConfig&,
+                                   const RunResult&, const StepMetrics&);
+  slam::TrajectoryAccumulator odometry_{kAneesSkip_s}, estimate_{kAneesSkip_s};
+  CoverageEvaluator coverage_;
+  double last_time_s_{0.0};
+};
+
+// The metrics of a run from its result and its accumulated steps (result.steps is not read).
+RunMetrics ComputeMetrics(const worlds::World& world, const worlds::TrueMap& true_map,
+                          const RunConfig& config, const RunResult& result,
+                          const StepMetrics& steps);
+// The same from the steps the result kept.
 RunMetrics ComputeMetrics(const worlds::World& world, const worlds::TrueMap& true_map,
                           const RunConfig& config, const RunResult& result);
 

@@ -182,7 +182,8 @@ void WriteTiming(const std::filesystem::path& path, const RunMetrics& m) {
   WriteOutputFile(path, j.dump(2) + "\n");
 }
 
-void WriteTrajectoryCsv(OutputFile& out, const RunResult& result, std::size_t num_sensors) {
+TrajectoryCsvWriter::TrajectoryCsvWriter(OutputFile& out, std::size_t num_sensors)
+    : out_(out), num_sensors_(num_sensors) {
   std::string header =
       "time_s,true_x,true_y,true_theta,dr_x,dr_y,dr_theta,est_x,est_y,est_theta,"
       "est_cov_xx,est_cov_xy,est_cov_xtheta,est_cov_yy,est_cov_ytheta,est_cov_thetatheta,"
@@ -190,41 +191,53 @@ void WriteTrajectoryCsv(OutputFile& out, const RunResult& result, std::size_t nu
   for (std::size_t i = 0; i < num_sensors; ++i) {
     header += ",ir" + std::to_string(i) + "_m,ir" + std::to_string(i) + "_status";
   }
-  std::string line = header + "\n";
-  for (const StepRecord& s : result.steps) {
-    for (double v : {s.time_s, s.truth.x, s.truth.y, s.truth.theta_rad, s.dead_reckoning.x,
-                     s.dead_reckoning.y, s.dead_reckoning.theta_rad, s.estimate.x, s.estimate.y,
-                     s.estimate.theta_rad}) {
-      AppendNumber(line, v);
-      line += ',';
-    }
-    for (double v : s.estimate_cov) {
-      char buf[40];
-      std::snprintf(buf, sizeof buf, "%.6e", v);
-      line += buf;
-      line += ',';
-    }
-    line += std::to_string(s.ticks_left) + ',' + std::to_string(s.ticks_right) + ',' +
-            (s.bumper ? "1" : "0");
-    for (std::size_t i = 0; i < num_sensors; ++i) {
-      line += ',';
-      if (i >= s.ranges.size()) {
-        line += ',';  // no scan in this interval: both columns empty
-        continue;
-      }
-      const RangeReading& r = s.ranges[i];
-      AppendNumber(line, r.valid() ? r.range_m : std::nan(""));
-      line += r.status == RangeReading::Status::kValid      ? ",valid"
-              : r.status == RangeReading::Status::kNoReturn ? ",no_return"
-                                                            : ",invalid";
-    }
-    line += '\n';
-    if (line.size() >= (1u << 16)) {  // written in 64 KiB pieces
-      out.Write(line);
-      line.clear();
-    }
+  buffer_ = header + "\n";
+}
+
+void TrajectoryCsvWriter::Add(const StepRecord& s) {
+  std::string& line = buffer_;
+  for (double v : {s.time_s, s.truth.x, s.truth.y, s.truth.theta_rad, s.dead_reckoning.x,
+                   s.dead_reckoning.y, s.dead_reckoning.theta_rad, s.estimate.x, s.estimate.y,
+                   s.estimate.theta_rad}) {
+    AppendNumber(line, v);
+    line += ',';
   }
-  out.Write(line);
+  for (double v : s.estimate_cov) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.6e", v);
+    line += buf;
+    line += ',';
+  }
+  line += std::to_string(s.ticks_left) + ',' + std::to_string(s.ticks_right) + ',' +
+          (s.bumper ? "1" : "0");
+  for (std::size_t i = 0; i < num_sensors_; ++i) {
+    line += ',';
+    if (i >= s.ranges.size()) {
+      line += ',';  // no scan in this interval: both columns empty
+      continue;
+    }
+    const RangeReading& r = s.ranges[i];
+    AppendNumber(line, r.valid() ? r.range_m : std::nan(""));
+    line += r.status == RangeReading::Status::kValid      ? ",valid"
+            : r.status == RangeReading::Status::kNoReturn ? ",no_return"
+                                                          : ",invalid";
+  }
+  line += '\n';
+  if (line.size() >= (1u << 16)) {  // written in 64 KiB pieces
+    out_.Write(line);
+    line.clear();
+  }
+}
+
+void TrajectoryCsvWriter::Finish() {
+  out_.Write(buffer_);
+  buffer_.clear();
+}
+
+void WriteTrajectoryCsv(OutputFile& out, const RunResult& result, std::size_t num_sensors) {
+  TrajectoryCsvWriter writer(out, num_sensors);
+  for (const StepRecord& s : result.steps) writer.Add(s);
+  writer.Finish();
 }
 
 void WriteMapJson(OutputFile& out, const RunResult& result, const RunConfig& config) {

@@ -18,6 +18,19 @@ std::string MetricsToJson(const RunMetrics& metrics);
 void WriteMetrics(OutputFile& out, const RunMetrics& metrics);
 void WriteTrajectoryCsv(OutputFile& out, const RunResult& result, std::size_t num_sensors);
 void WriteMapJson(OutputFile& out, const RunResult& result, const RunConfig& config);
+// trajectory.csv one step at a time, as the run goes (written in 64 KiB pieces): the bytes
+// of WriteTrajectoryCsv for the steps added, once Finish() has been called.
+class TrajectoryCsvWriter {
+ public:
+  TrajectoryCsvWriter(OutputFile& out, std::size_t num_sensors);
+  void Add(const StepRecord& s);
+  void Finish();  // writes what is buffered (the caller commits the file)
+
+ private:
+  OutputFile& out_;
+  std::size_t num_sensors_;
+  std::string buffer_;
+};
 // The same into a file of that name (written under a temporary name, renamed when complete).
 void WriteMetrics(const std::filesystem::path& path, const RunMetrics& metrics);
 // timing.json: wall time and real-time factor, kept out of metrics.json so that every other

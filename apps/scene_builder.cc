@@ -27,17 +27,48 @@ SceneBuilder::SceneBuilder(const worlds::World& world, bool with_estimate, bool 
   base_.overlay.title = world.name;
 }
 
-void SceneBuilder::AddPaths(const std::vector<StepRecord>& steps, bool with_estimate,
-                            render::Scene* scene) const {
-  for (std::size_t k = 0; k < steps.size(); k += kPathStride) {
-    scene->true_path.push_back(steps[k].truth.translation());
-    scene->dead_reckoning_path.push_back(steps[k].dead_reckoning.translation());
-    if (with_estimate) scene->estimated_path.push_back(steps[k].estimate.translation());
+struct SceneBuilder::Trace {
+  explicit Trace(const worlds::World& world) : coverage(world) {}
+  void Add(const StepRecord& s) {
+    if (count % kPathStride == 0) {
+      true_path.push_back(s.truth.translation());
+      dead_reckoning_path.push_back(s.dead_reckoning.translation());
+      estimated_path.push_back(s.estimate.translation());
+    }
+    last.time_s = s.time_s;  // the poses and covariance (the readings are not drawn)
+    last.truth = s.truth;
+    last.dead_reckoning = s.dead_reckoning;
+    last.dead_reckoning_cov = s.dead_reckoning_cov;
+    last.estimate = s.estimate;
+    last.estimate_cov = s.estimate_cov;
+    ++count;
+    coverage.Visit(s.truth.translation());
   }
-  if (!steps.empty()) {
-    scene->true_path.push_back(steps.back().truth.translation());
-    scene->dead_reckoning_path.push_back(steps.back().dead_reckoning.translation());
-    if (with_estimate) scene->estimated_path.push_back(steps.back().estimate.translation());
+  std::vector<Vec2> true_path, dead_reckoning_path, estimated_path;  // every kPathStride-th step
+  StepRecord last;
+  std::size_t count{0};
+  CoverageTracker coverage;
+};
+
+SceneBuilder::~SceneBuilder() = default;
+
+void SceneBuilder::Add(const StepRecord& step) {
+  if (!live_) live_ = std::make_unique<Trace>(world_);
+  live_->Add(step);
+}
+
+void SceneBuilder::AddPaths(const Trace& trace, bool with_estimate, render::Scene* scene) {
+  scene->true_path.insert(scene->true_path.end(), trace.true_path.begin(), trace.true_path.end());
+  scene->dead_reckoning_path.insert(scene->dead_reckoning_path.end(),
+                                    trace.dead_reckoning_path.begin(), trace.dead_reckoning_path.end());
+  if (with_estimate) {
+    scene->estimated_path.insert(scene->estimated_path.end(), trace.estimated_path.begin(),
+                                 trace.estimated_path.end());
+  }
+  if (trace.count > 0) {
+    scene->true_path.push_back(trace.last.truth.translation());
+    scene->dead_reckoning_path.push_back(trace.last.dead_reckoning.translation());
+    if (with_estimate) scene->estimated_path.push_back(trace.last.estimate.translation());
   }
 }
 
@@ -96,11 +127,9 @@ render::CoverageLayer SceneBuilder::Layer(const CoverageGrid& grid, double fract
 
 render::Scene SceneBuilder::Build(const StepView& view, std::optional<double> speedup) const {
   render::Scene scene = base_;
-  if (!live_coverage_) live_coverage_ = std::make_unique<CoverageTracker>(world_);
-  for (; live_steps_ < view.steps.size(); ++live_steps_) {
-    live_coverage_->Visit(view.steps[live_steps_].truth.translation());
-  }
-  scene.coverage = Layer(live_coverage_->grid(), live_coverage_->fraction());
+  if (!live_) live_ = std::make_unique<Trace>(world_);
+  while (live_->count < view.steps.size()) live_->Add(view.steps[live_->count]);
+  scene.coverage = Layer(live_->coverage.grid(), live_->coverage.fraction());
   const engine::TruthFrame& truth = view.sim.truth();
   scene.robot = truth.pose;
   const auto& sensors = world_.robot.sensors;
@@ -114,8 +143,8 @@ render::Scene SceneBuilder::Build(const StepView& view, std::optional<double> sp
     scene.rays.push_back({from, to, beam.hit});
   }
   const bool with_estimate = view.slam != nullptr;
-  AddPaths(view.steps, with_estimate, &scene);
-  if (!view.steps.empty()) AddLatest(view.steps.back(), with_estimate, &scene);
+  AddPaths(*live_, with_estimate, &scene);
+  if (live_->count > 0) AddLatest(live_->last, with_estimate, &scene);
   if (with_estimate) {
     AddMap(view.slam->map(), &scene);
     if (scenario_) scene.overlay.hypotheses = view.slam->hypotheses();
@@ -139,14 +168,18 @@ void SceneBuilder::AddLatest(const StepRecord& last, bool with_estimate, render:
 
 render::Scene SceneBuilder::BuildFinal(const RunResult& result) const {
   render::Scene scene = base_;
-  CoverageGrid grid;
-  const CoverageMetrics coverage = EvaluateCoverage(world_, result.steps, {}, &grid);
-  scene.coverage = Layer(grid, coverage.floor_coverage_fraction);
+  std::unique_ptr<Trace> kept;
+  if (!result.steps.empty() || !live_) {
+    kept = std::make_unique<Trace>(world_);
+    for (const StepRecord& s : result.steps) kept->Add(s);
+  }
+  const Trace& trace = kept ? *kept : *live_;
+  scene.coverage = Layer(trace.coverage.grid(), trace.coverage.fraction());
   const bool with_estimate = with_estimate_;
-  AddPaths(result.steps, with_estimate, &scene);
-  if (!result.steps.empty()) {
-    scene.robot = result.steps.back().truth;
-    AddLatest(result.steps.back(), with_estimate, &scene);
+  AddPaths(trace, with_estimate, &scene);
+  if (trace.count > 0) {
+    scene.robot = trace.last.truth;
+    AddLatest(trace.last, with_estimate, &scene);
   }
   AddMap(result.map, &scene);
   if (scenario_ && with_estimate) scene.overlay.hypotheses = result.hypotheses_max;

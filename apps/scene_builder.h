@@ -18,18 +18,26 @@ class SceneBuilder {
   // estimate; `scenario` shows the live hypothesis count. Computes the static part once.
   SceneBuilder(const worlds::World& world, bool with_estimate, bool scenario);
 
+  ~SceneBuilder();
+
+  // For a run that streams its steps (StepStorage::kStream): gives the builder every step,
+  // in order, as the run goes (it keeps the paths it draws, every 5th step, and the swept
+  // floor). A run that keeps its steps needs no Add: Build and BuildFinal read them.
+  void Add(const StepRecord& step);
+
   // The scene after the latest step of `view`. `speedup` is shown when set (videos). The
-  // coverage overlay is swept on from the steps since the previous call, so calls must
-  // follow one run in order.
+  // paths and the coverage overlay are swept on from the steps since the previous call (the
+  // view's kept steps, or those given to Add), so calls must follow one run in order.
   render::Scene Build(const StepView& view, std::optional<double> speedup) const;
 
   // The scene of a finished run (no live simulation): final poses, paths and map; in
-  // scenario mode the overlay shows the run's largest hypothesis count.
+  // scenario mode the overlay shows the run's largest hypothesis count. The paths are the
+  // result's steps when it kept them, else the steps given to Add.
   render::Scene BuildFinal(const RunResult& result) const;
 
  private:
-  void AddPaths(const std::vector<StepRecord>& steps, bool with_estimate,
-                render::Scene* scene) const;
+  struct Trace;  // the paths, the latest step and the swept floor of the steps seen
+  static void AddPaths(const Trace& trace, bool with_estimate, render::Scene* scene);
   static void AddMap(const std::vector<slam::MapFeature>& map, render::Scene* scene);
   // Time, errors and the estimated pose after the latest step.
   static void AddLatest(const StepRecord& last, bool with_estimate, render::Scene* scene);
@@ -40,9 +48,8 @@ class SceneBuilder {
   bool with_estimate_{false};
   bool scenario_;
   render::Scene base_;
-  // The live overlay is a cache of the steps seen so far, not part of the builder's value.
-  mutable std::unique_ptr<CoverageTracker> live_coverage_;  // the floor swept by the steps seen so far
-  mutable std::size_t live_steps_{0};
+  // The live trace is a cache of the steps seen so far, not part of the builder's value.
+  mutable std::unique_ptr<Trace> live_;
 };
 
 }  // namespace irslam::app

@@ -8,27 +8,6 @@
 #include <stdexcept>
 
 namespace irslam::app {
-namespace {
-
-void WriteTum(const std::filesystem::path& path, const std::vector<StepRecord>& steps,
-              Pose2 StepRecord::*track, const char* what) {
-  // Checked writes under a temporary name, renamed when complete (apps/output_guard.h).
-  OutputFile out(path);
-  std::string text = std::string("# irslam ") + what +
-                     ": timestamp tx ty tz qx qy qz qw (m, z = 0, yaw as quaternion)\n";
-  for (const StepRecord& s : steps) {
-    text += TumRow(s.time_s, s.*track);
-    text += '\n';
-    if (text.size() >= (1u << 16)) {
-      out.Write(text);
-      text.clear();
-    }
-  }
-  out.Write(text);
-  out.Commit();
-}
-
-}  // namespace
 
 std::string TumRow(double time_s, const Pose2& pose) {
   // A yaw θ about z is the quaternion (qx, qy, qz, qw) = (0, 0, sin θ/2, cos θ/2); with θ in
@@ -40,11 +19,50 @@ std::string TumRow(double time_s, const Pose2& pose) {
   return buf;
 }
 
+struct TumWriter::Track {
+  Track(const std::filesystem::path& path, Pose2 StepRecord::*member, const char* what)
+      : out(path), track(member) {
+    text = std::string("# irslam ") + what +
+           ": timestamp tx ty tz qx qy qz qw (m, z = 0, yaw as quaternion)\n";
+  }
+  // Checked writes under a temporary name, renamed when complete (apps/output_guard.h).
+  OutputFile out;
+  Pose2 StepRecord::*track;
+  std::string text;
+};
+
+TumWriter::TumWriter(const std::filesystem::path& dir) {
+  tracks_.push_back(std::make_unique<Track>(dir / "trajectory_true.tum", &StepRecord::truth, "ground truth"));
+  tracks_.push_back(std::make_unique<Track>(dir / "trajectory_est.tum", &StepRecord::estimate, "estimate"));
+  tracks_.push_back(std::make_unique<Track>(dir / "trajectory_dr.tum", &StepRecord::dead_reckoning,
+                                            "dead reckoning"));
+}
+
+TumWriter::~TumWriter() = default;
+
+void TumWriter::Add(const StepRecord& s) {
+  for (const std::unique_ptr<Track>& t : tracks_) {
+    t->text += TumRow(s.time_s, s.*(t->track));
+    t->text += '\n';
+    if (t->text.size() >= (1u << 16)) {
+      t->out.Write(t->text);
+      t->text.clear();
+    }
+  }
+}
+
+void TumWriter::Commit() {
+  for (const std::unique_ptr<Track>& t : tracks_) {
+    t->out.Write(t->text);
+    t->text.clear();
+    t->out.Commit();
+  }
+}
+
 void WriteTumTrajectories(const std::filesystem::path& dir, const RunResult& result) {
-  WriteTum(dir / "trajectory_true.tum", result.steps, &StepRecord::truth, "ground truth");
-  WriteTum(dir / "trajectory_est.tum", result.steps, &StepRecord::estimate, "estimate");
-  WriteTum(dir / "trajectory_dr.tum", result.steps, &StepRecord::dead_reckoning,
-           "dead reckoning");
+  TumWriter writer(dir);
+  for (const StepRecord& s : result.steps) writer.Add(s);
+  writer.Commit();
 }
 
 }  // namespace irslam::app

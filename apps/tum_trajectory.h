@@ -6,6 +6,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,5 +26,19 @@ std::string TumRow(double time_s, const Pose2& pose);
 
 // Writes the three files of kTumOutputs into `dir` (which must exist).
 void WriteTumTrajectories(const std::filesystem::path& dir, const RunResult& result);
+
+// The same three files one step at a time, as the run goes: each is created (under its
+// temporary name) now, written in 64 KiB pieces, and renamed by Commit().
+class TumWriter {
+ public:
+  explicit TumWriter(const std::filesystem::path& dir);
+  ~TumWriter();
+  void Add(const StepRecord& s);
+  void Commit();
+
+ private:
+  struct Track;
+  std::vector<std::unique_ptr<Track>> tracks_;
+};
 
 }  // namespace irslam::app

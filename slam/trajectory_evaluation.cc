@@ -38,60 +38,62 @@ PoseNees ComputePoseNees(const Pose2& truth, const Pose2& estimate, const Eigen:
   return out;
 }
 
-TrajectoryMetrics EvaluateTrajectory(std::span<const TrajectorySample> samples,
-                                     double nees_start_time_s) {
-  TrajectoryMetrics m;
-  if (samples.empty()) return m;
-  double sq = 0.0;
-  for (const TrajectorySample& s : samples) {
-    sq += std::pow(s.truth.x - s.estimate.x, 2) + std::pow(s.truth.y - s.estimate.y, 2);
-    if (s.time_s >= nees_start_time_s) {
-      const PoseNees nees = ComputePoseNees(s.truth, s.estimate, s.covariance);
-      if (nees.valid) {
-        m.mean_nees_pose += nees.pose;
-        m.mean_nees_position += nees.position;
-        m.mean_nees_heading += nees.heading;
-        ++m.nees_steps;
-      } else {
-        ++m.nees_steps_excluded;
-      }
+void TrajectoryAccumulator::Add(const TrajectorySample& s) {
+  sq_ += std::pow(s.truth.x - s.estimate.x, 2) + std::pow(s.truth.y - s.estimate.y, 2);
+  if (s.time_s >= nees_start_time_s_) {
+    const PoseNees nees = ComputePoseNees(s.truth, s.estimate, s.covariance);
+    if (nees.valid) {
+      m_.mean_nees_pose += nees.pose;
+      m_.mean_nees_position += nees.position;
+      m_.mean_nees_heading += nees.heading;
+      ++m_.nees_steps;
+    } else {
+      ++m_.nees_steps_excluded;
     }
   }
-  m.ate_rmse_m = std::sqrt(sq / samples.size());
+  // Cumulative true travel.
+  if (count_ > 0) travel_m_ = travel_m_ + Distance(s.truth.translation(), last_truth_.translation());
+  ++count_;
+  last_truth_ = s.truth;
+  last_estimate_ = s.estimate;
+  // RPE per metre: each start k, in order, ends at the first sample j with travel ≥ 1 m.
+  pending_.push_back({travel_m_, s.truth, s.estimate});
+  while (!pending_.empty() && travel_m_ - pending_.front().travel_m >= 1.0) {
+    const Pending& k = pending_.front();
+    const Pose2 true_rel = k.truth.Inverse() * s.truth;
+    const Pose2 est_rel = k.estimate.Inverse() * s.estimate;
+    const double d = travel_m_ - k.travel_m;
+    rpe_t_ += std::pow(Distance(true_rel.translation(), est_rel.translation()) / d, 2);
+    rpe_r_ += std::pow(WrapAngle(true_rel.theta_rad - est_rel.theta_rad) / d, 2);
+    ++rpe_n_;
+    pending_.pop_front();
+  }
+}
+
+TrajectoryMetrics TrajectoryAccumulator::Finish() const {
+  TrajectoryMetrics m = m_;
+  if (count_ == 0) return TrajectoryMetrics{};
+  m.ate_rmse_m = std::sqrt(sq_ / static_cast<double>(count_));
   if (m.nees_steps > 0) {
     m.mean_nees_pose /= m.nees_steps;
     m.mean_nees_position /= m.nees_steps;
     m.mean_nees_heading /= m.nees_steps;
   }
-  const TrajectorySample& last = samples.back();
-  m.final_position_error_m = std::hypot(last.truth.x - last.estimate.x, last.truth.y - last.estimate.y);
-  m.final_heading_error_rad = std::abs(WrapAngle(last.truth.theta_rad - last.estimate.theta_rad));
-
-  // Cumulative true travel.
-  std::vector<double> travel(samples.size(), 0.0);
-  for (std::size_t k = 1; k < samples.size(); ++k) {
-    travel[k] = travel[k - 1] + Distance(samples[k].truth.translation(), samples[k - 1].truth.translation());
-  }
-  m.distance_m = travel.back();
-  double rpe_t = 0.0, rpe_r = 0.0;
-  int rpe_n = 0;
-  std::size_t j = 0;
-  for (std::size_t k = 0; k < samples.size(); ++k) {
-    j = std::max(j, k);
-    while (j < samples.size() && travel[j] - travel[k] < 1.0) ++j;
-    if (j >= samples.size()) break;
-    const Pose2 true_rel = samples[k].truth.Inverse() * samples[j].truth;
-    const Pose2 est_rel = samples[k].estimate.Inverse() * samples[j].estimate;
-    const double d = travel[j] - travel[k];
-    rpe_t += std::pow(Distance(true_rel.translation(), est_rel.translation()) / d, 2);
-    rpe_r += std::pow(WrapAngle(true_rel.theta_rad - est_rel.theta_rad) / d, 2);
-    ++rpe_n;
-  }
-  if (rpe_n > 0) {
-    m.rpe_translation_per_m = std::sqrt(rpe_t / rpe_n);
-    m.rpe_heading_rad_per_m = std::sqrt(rpe_r / rpe_n);
+  m.final_position_error_m = std::hypot(last_truth_.x - last_estimate_.x, last_truth_.y - last_estimate_.y);
+  m.final_heading_error_rad = std::abs(WrapAngle(last_truth_.theta_rad - last_estimate_.theta_rad));
+  m.distance_m = travel_m_;
+  if (rpe_n_ > 0) {
+    m.rpe_translation_per_m = std::sqrt(rpe_t_ / rpe_n_);
+    m.rpe_heading_rad_per_m = std::sqrt(rpe_r_ / rpe_n_);
   }
   return m;
+}
+
+TrajectoryMetrics EvaluateTrajectory(std::span<const TrajectorySample> samples,
+                                     double nees_start_time_s) {
+  TrajectoryAccumulator acc(nees_start_time_s);
+  for (const TrajectorySample& s : samples) acc.Add(s);
+  return acc.Finish();
 }
 
 }  // namespace irslam::slam

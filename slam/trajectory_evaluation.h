@@ -8,6 +8,8 @@
 //   / travel, RMS over all starts.
 #pragma once
 
+#include <cstdint>
+#include <deque>
 #include <span>
 #include <vector>
 
@@ -53,6 +55,35 @@ struct TrajectoryMetrics {
   double mean_nees_heading{0.0};
   int nees_steps{0};
   int nees_steps_excluded{0};
+};
+
+// The same metrics one sample at a time, in time order, without keeping the trajectory:
+// sums for ATE and NEES, and for the RPE only the samples of the last metre of true travel
+// (a start waits for the first later sample ≥ 1 m of travel away). Finish() gives what
+// EvaluateTrajectory gives for the samples added, bit for bit (the same sums in the same
+// order; EvaluateTrajectory is this class).
+class TrajectoryAccumulator {
+ public:
+  explicit TrajectoryAccumulator(double nees_start_time_s = 0.0)
+      : nees_start_time_s_(nees_start_time_s) {}
+  void Add(const TrajectorySample& s);
+  TrajectoryMetrics Finish() const;
+  std::int64_t samples() const { return count_; }
+
+ private:
+  struct Pending {  // a start of the RPE that has no end yet
+    double travel_m;
+    Pose2 truth, estimate;
+  };
+  double nees_start_time_s_;
+  TrajectoryMetrics m_;  // NEES sums until Finish()
+  std::int64_t count_{0};
+  double sq_{0.0};
+  double travel_m_{0.0};
+  Pose2 last_truth_, last_estimate_;
+  std::deque<Pending> pending_;
+  double rpe_t_{0.0}, rpe_r_{0.0};
+  int rpe_n_{0};
 };
 
 TrajectoryMetrics EvaluateTrajectory(std::span<const TrajectorySample> samples,
