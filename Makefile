@@ -48,7 +48,7 @@ fuzz:
 	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
 	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIRSLAM_SANITIZE=address,undefined -DIRSLAM_BUILD_FUZZERS=ON \
 	  -DIRSLAM_BUILD_TESTS=OFF -DIRSLAM_BUILD_BENCHMARKS=OFF -DIRSLAM_BUILD_EXAMPLES=OFF >/dev/null
-	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target world_loader_fuzz r2v_import_fuzz
+	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target world_loader_fuzz r2v_import_fuzz run_config_fuzz irslam
 	@bash fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_TIME)
 
 bench: build

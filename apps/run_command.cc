@@ -124,11 +124,7 @@ ResolvedRun ResolveRun(const RunOptions& o) {
   run.config = o.config;
   run.world_path = o.world_path;
   if (!o.config_path.empty()) {
-    std::ifstream in(o.config_path, std::ios::binary);
-    if (!in) throw UsageError(o.config_path + ": cannot open");
-    std::stringstream text;
-    text << in.rdbuf();
-    const RunConfigFile file = RunConfigFromJson(text.str(), o.config_path);
+    const RunConfigFile file = ReadRunConfigFile(o.config_path);
     run.config = file.config;
     for (const RunOptions::Binding& b : o.bindings) {
       if (b.option->count() > 0) b.copy(run.config, o.config);  // a flag given wins

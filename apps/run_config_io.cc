@@ -380,18 +380,83 @@ std::string RunConfigToJson(const RunConfigFile& file) {
   return j.dump(2) + "\n";
 }
 
-RunConfigFile RunConfigFromJson(const std::string& text, const std::string& where) {
-  ordered_json j;
+// A value for a message: short values as written, long ones cut, containers by their size
+// (never a dump of all of a large or deep value).
+std::string Describe(const ordered_json& v) {
+  const std::string n = std::to_string(v.size());
+  if (v.is_object()) return "an object of " + n + (v.size() == 1 ? " key" : " keys");
+  if (v.is_array()) return "an array of " + n + (v.size() == 1 ? " value" : " values");
+  std::string text = v.dump();
+  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  return text;
+}
+
+// Parses config.json text within kMaxConfigBytes and kMaxConfigDepth, each key once per
+// object. The parser itself keeps its stack on the heap; the limits keep every later walk of
+// the value (its keys, its messages) shallow and small.
+ordered_json ParseConfigText(const std::string& text, const std::string& where) {
+  if (text.size() > kMaxConfigBytes) {
+    throw UsageError(where + ": expected a config.json of at most 8 MiB (irslam run writes about 4 KB), got " +
+                     std::to_string(text.size()) + " bytes");
+  }
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;       // the latest key (objects)
+    std::size_t index{0};  // values so far (arrays)
+  };
+  std::vector<Frame> frames;
+  auto pointer = [&frames](const std::string& last) {
+    std::string p;
+    for (const Frame& f : frames) p += "/" + (f.object ? f.key : std::to_string(f.index - 1));
+    return p + "/" + last;
+  };
+  using Event = ordered_json::parse_event_t;
+  const ordered_json::parser_callback_t limits = [&](int depth, Event event, ordered_json& parsed) {
+    if (depth > kMaxConfigDepth) {
+      throw UsageError(where + ": expected at most " + std::to_string(kMaxConfigDepth) +
+                       " levels of nesting (config.json has 4)");
+    }
+    const bool element = event == Event::object_start || event == Event::array_start || event == Event::value;
+    if (element && !frames.empty() && !frames.back().object) ++frames.back().index;
+    switch (event) {
+      case Event::object_start: frames.push_back({true, {}, {}, 0}); break;
+      case Event::array_start: frames.push_back({false, {}, {}, 0}); break;
+      case Event::object_end:
+      case Event::array_end:
+        if (!frames.empty()) frames.pop_back();
+        break;
+      case Event::key: {
+        Frame& f = frames.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second) {
+          frames.pop_back();
+          throw UsageError(where + ": " + pointer(parsed.get<std::string>()) +
+                           ": expected each key once, got it again");
+        }
+        break;
+      }
+      case Event::value: break;
+    }
+    return true;
+  };
   try {
-    j = ordered_json::parse(text);
+    return ordered_json::parse(text, limits);
   } catch (const nlohmann::json::parse_error& e) {
     throw UsageError(where + ": not valid JSON: " + e.what());
   }
+}
+
+RunConfigFile RunConfigFromJson(const std::string& text, const std::string& where) {
+  const ordered_json j = ParseConfigText(text, where);
   if (!j.is_object()) throw UsageError(where + ": expected a JSON object (a run's config.json)");
   if (!j.contains("format") || j["format"] != kFormat) {
     throw UsageError(where + ": /format: expected \"" + std::string(kFormat) + "\" (a config.json written by irslam run)");
   }
   RunConfigFile file;
+  if (j.contains("version") && !j["version"].is_string()) {
+    throw UsageError(where + ": /version: expected a string (the irslam that wrote it), got " + Describe(j["version"]));
+  }
   file.version = j.value("version", "");
   const ordered_json* world = Find(j, "world");
   if (!world || !world->is_object() || !world->contains("path") || !(*world)["path"].is_string() ||
@@ -400,6 +465,9 @@ RunConfigFile RunConfigFromJson(const std::string& text, const std::string& wher
   }
   file.world.path = (*world)["path"].get<std::string>();
   file.world.sha256 = (*world)["sha256"].get<std::string>();
+  if (world->contains("name") && !(*world)["name"].is_string()) {
+    throw UsageError(where + ": /world/name: expected a string, got " + Describe((*world)["name"]));
+  }
   file.world.name = world->value("name", "");
 
   std::set<std::string> known = {"format", "version", "world"};
@@ -422,10 +490,21 @@ RunConfigFile RunConfigFromJson(const std::string& text, const std::string& wher
     try {
       f.set(file.config, *v);
     } catch (const BadValue& bad) {
-      throw UsageError(where + ": " + Pointer(f.key) + ": expected " + bad.expected + ", got " + v->dump());
+      throw UsageError(where + ": " + Pointer(f.key) + ": expected " + bad.expected + ", got " + Describe(*v));
     }
   }
   return file;
+}
+
+RunConfigFile ReadRunConfigFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UsageError(path + ": cannot open");
+  std::string text;
+  char chunk[1 << 16];
+  while (text.size() <= kMaxConfigBytes && in.read(chunk, sizeof chunk).gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  }
+  return RunConfigFromJson(text, path);
 }
 
 std::string RunConfigText(const RunConfig& config, const std::string& world_path,

@@ -30,9 +30,16 @@ struct RunConfigFile {
 // config.json text of `file` (pretty-printed, keys in schema order).
 std::string RunConfigToJson(const RunConfigFile& file);
 
+// Limits of a config.json (irslam run writes about 4 KB, 4 levels deep): more is refused.
+inline constexpr std::size_t kMaxConfigBytes = 8u << 20;  // a script of 100 000 segments fits
+inline constexpr int kMaxConfigDepth = 16;
+
 // Reads config.json text; `where` names the file in messages. Throws UsageError:
 //   "out/run/config.json: /estimator/kind: expected one of none, ekf, fej, got \"kalman\""
+// Also refused: more than kMaxConfigBytes or kMaxConfigDepth, a key given twice in an object.
 RunConfigFile RunConfigFromJson(const std::string& text, const std::string& where);
+// The same from the file at `path` (read up to the size limit).
+RunConfigFile ReadRunConfigFile(const std::string& path);
 
 // Applies "estimator.scenario.gate_one_beam_chi2=9.21" (a key of config.json with dots; the
 // value as JSON, or a bare word for a name). Throws UsageError naming the setting.

@@ -6,3 +6,8 @@ foreach(target world_loader_fuzz r2v_import_fuzz)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   irslam_warnings(${target})
 endforeach()
+# The run configuration (config.json, --set): the app library, through a second of the loop.
+add_executable(run_config_fuzz run_config_fuzz.cc)
+target_link_libraries(run_config_fuzz PRIVATE irslam::app)
+target_link_options(run_config_fuzz PRIVATE -fsanitize=fuzzer)
+irslam_warnings(run_config_fuzz)

@@ -9,12 +9,14 @@ build=${1:?usage: fuzz/run.sh BUILD_DIR [SECONDS] [TARGET...]}
 seconds=${2:-60}
 shift $(( $# < 2 ? $# : 2 ))
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(world_loader_fuzz r2v_import_fuzz)
+[ ${#targets[@]} -gt 0 ] || targets=(world_loader_fuzz r2v_import_fuzz run_config_fuzz)
 src=$(cd "$(dirname "$0")/.." && pwd)
 mkdir -p "$build/fuzz-crashes"
 
 # Seeds: every shipped world and invalid-world fixture; every R2V plan, prefixed with the
-# option byte the R2V target reads (scale index 3 = 50 px/m; +8 keeps fixtures).
+# option byte the R2V target reads (scale index 3 = 50 px/m; +8 keeps fixtures); the
+# config.json of short runs of this build's irslam over its main options (always the
+# current schema), the hostile-config fixtures, and --set lines.
 seeds="$build/fuzz-seeds"
 for target in "${targets[@]}"; do
   rm -rf "${seeds:?}/$target"
@@ -29,6 +31,27 @@ for target in "${targets[@]}"; do
         { printf '\x03'; cat "$plan"; } > "$seeds/$target/$name"
         { printf '\x0b'; cat "$plan"; } > "$seeds/$target/${name}_fixtures"
       done ;;
+    run_config_fuzz)
+      n=0
+      printf '[{"drive_m": 0.5}, {"turn_deg": 90}, {"wait_s": 1}]\n' > "$seeds/script.json"
+      while read -r args; do
+        n=$((n + 1))
+        # shellcheck disable=SC2086
+        ASAN_OPTIONS=detect_leaks=0 "$build/apps/irslam" run "$src/worlds/rectangle.json" \
+          --duration 0.1 -q --overwrite --out "$seeds/run_config_out" ${args/SCRIPT/$seeds/script.json}
+        cp "$seeds/run_config_out/config.json" "$seeds/$target/config_$n.json"
+      done <<'RUNS'
+--estimator fej --association scenario
+--estimator ekf --controller wall-follow --model-spot --estimate-wheels
+--controller bounce --odometry-noise 0.03,0.01 --seed 18446744073709551615
+--controller script --script SCRIPT
+--estimator fej --set estimator.rectilinear.enabled=false --set estimator.scenario.max_branches=1
+RUNS
+      rm -rf "${seeds:?}/run_config_out"
+      cp "$src"/tests/apps/configs/*.json "$seeds/$target/" 2>/dev/null || true
+      printf '#seed=7\nduration_s=2.5\ncontroller.kind=bounce\n' > "$seeds/$target/set_1"
+      printf '#estimator.kind=fej\nestimator.association=scenario\nestimator.scenario.max_branches=16\n' \
+        > "$seeds/$target/set_2" ;;
     *) echo "fuzz: unknown target $target" >&2; exit 2 ;;
   esac
 done
