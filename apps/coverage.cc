@@ -139,21 +139,12 @@ CoverageMetrics EvaluateCoverage(const worlds::World& world, const std::vector<S
   const auto seconds = static_cast<std::size_t>(std::ceil(duration_s)) + 1;
   std::vector<double> new_m2(seconds, 0.0), pivot_s(seconds, 0.0);
   std::vector<int> bumps(seconds, 0);
-  // Positions every 0.1 s for the confinement test, with prefix sums for window means.
-  std::vector<Vec2> samples;
-  std::vector<Vec2> prefix{{0.0, 0.0}};
-  double next_sample_s = 0.0;
   int bump_total = 0;
   bool was_bumped = false;
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const StepRecord& s = steps[k];
     const auto bin = std::min(seconds - 1, static_cast<std::size_t>(std::max(0.0, std::floor(s.time_s - 1e-9))));
     new_m2[bin] += tracker.Visit(s.truth.translation());
-    if (s.time_s >= next_sample_s - 1e-9) {
-      samples.push_back(s.truth.translation());
-      prefix.push_back(prefix.back() + s.truth.translation());
-      next_sample_s += 0.1;
-    }
     const double f = tracker.fraction();
     if (!m.time_to_50_s && f >= 0.5) m.time_to_50_s = s.time_s;
     if (!m.time_to_90_s && f >= 0.9) m.time_to_90_s = s.time_s;
@@ -193,26 +184,15 @@ CoverageMetrics EvaluateCoverage(const worlds::World& world, const std::vector<S
         win_bumps -= bumps[k - w];
       }
       if (k + 1 < w || static_cast<double>(k + 1) > duration_s + 1e-9) continue;
-      const bool busy = win_bumps >= traps.bumps || win_pivot >= traps.pivot_s;
-      if (!(win_new < traps.min_new_floor_m2 && busy)) continue;
+      if (!(win_new < traps.min_new_floor_m2)) continue;
       ++m.low_gain_windows;
+      const bool busy = win_bumps >= traps.bumps || win_pivot >= traps.pivot_s;
+      if (!busy) continue;
       const double start = static_cast<double>(k + 1 - w), end = static_cast<double>(k + 1);
-      // Samples of [start, end): indices start·10 … end·10 − 1.
-      const auto s0 = std::min(samples.size(), static_cast<std::size_t>(std::llround(start * 10.0)));
-      const auto s1 = std::min(samples.size(), static_cast<std::size_t>(std::llround(end * 10.0)));
-      bool confined = s1 > s0;
-      if (confined) {
-        const Vec2 mean = (prefix[s1] - prefix[s0]) / static_cast<double>(s1 - s0);
-        for (std::size_t i = s0; i < s1 && confined; ++i) {
-          confined = Distance(samples[i], mean) <= traps.confinement_radius_m;
-        }
-      }
-      if (confined) {
-        ++m.trap_windows;
-        if (!m.first_trap_s) m.first_trap_s = start;
-        m.trapped_s += end - std::max(start, trapped_until);
-        trapped_until = end;
-      }
+      ++m.trap_windows;
+      if (!m.first_trap_s) m.first_trap_s = start;
+      m.trapped_s += end - std::max(start, trapped_until);
+      trapped_until = end;
     }
   }
   if (grid) *grid = tracker.grid();

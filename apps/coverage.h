@@ -70,16 +70,16 @@ class CoverageTracker {
   std::optional<Vec2> last_;
 };
 
-// Trap windows (issue 11): a 60 s window, sliding by 1 s, in which the body swept less than
-// 0.25 m² of new floor while the robot was bumping (≥ 3 bump onsets) or turning in place
-// (≥ 15 s with the centre slower than 3 cm/s and the body turning faster than 0.3 rad/s) —
-// and stayed in one place: every position of the window within 1 m of their mean (a 1.2 m ×
-// 1.5 m washroom, a pocket beside a cabinet, the floor round a leg or between legs and a
-// wall all fit). The last condition tells a robot that is caught from one that has cleaned
-// its room and finds no new floor anywhere near while it bounces on across it (a 20 m² room
-// is about 85 % swept after 12 of its 20 minutes; from then on no bump-and-turn robot sweeps
-// 0.25 m² of new floor a minute). Windows that meet the first two conditions alone are
-// counted as low-gain windows.
+// Trap windows (issue 11, in its words: "no 60-second window with less than 0.25 m² of new
+// floor while the robot is bumping or turning in place"): a 60 s window, sliding by 1 s, in
+// which the body swept less than 0.25 m² of new floor while the robot was bumping (≥ 3 bump
+// onsets in the window) or turning in place (≥ 15 s of it with the centre slower than 3 cm/s
+// and the body turning faster than 0.3 rad/s). Nothing else is asked of the window: a robot
+// that bounces on across a room it has finished is as trapped by this rule as one caught in
+// a closet, so a controller meets it only by not bumping or pivoting where it finds no new
+// floor (for the vacuum: edge cleaning along the walls, which its bumper rarely meets).
+// Windows with less than 0.25 m² of new floor whatever the robot did are counted apart, as
+// low-gain windows (edge cleaning over swept floor is one).
 struct TrapWindowDef {
   double window_s{60.0};
   double min_new_floor_m2{0.25};
@@ -87,7 +87,6 @@ struct TrapWindowDef {
   double pivot_s{15.0};
   double pivot_max_speed_m_s{0.03};
   double pivot_min_turn_rad_s{0.3};
-  double confinement_radius_m{1.0};
 };
 
 struct CoverageMetrics {
@@ -98,7 +97,7 @@ struct CoverageMetrics {
   std::optional<double> time_to_90_s;
   double bumps_per_minute{0.0};
   int trap_windows{0};               // windows that met TrapWindowDef
-  int low_gain_windows{0};           // … its new-floor and bumping/turning conditions only
+  int low_gain_windows{0};           // windows with less new floor than its minimum, busy or not
   double trapped_s{0.0};             // time covered by those windows (their union)
   std::optional<double> first_trap_s;  // start of the first such window
   double in_place_turning_s{0.0};    // time turning in place over the whole run

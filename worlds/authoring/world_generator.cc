@@ -10,6 +10,7 @@
 
 #include "core/angle.h"
 #include "core/random.h"
+#include "worlds/authoring/world_lint.h"
 #include "worlds/world_error.h"
 
 namespace irslam::worlds {
@@ -284,7 +285,9 @@ World GenerateApartment(int rooms, std::uint64_t seed, const ApartmentOptions& o
   for (int room = 0; room < rooms; ++room) {
     const Rect& r = rects[room];
     const Rect inner{r.x0 + half_t, r.y0 + half_t, r.x1 - half_t, r.y1 - half_t};
+    const double wall_c_table = 2.0 * robot_r + LintOptions{}.trap_margin_m + o.leg_radius_m - 0.05 + 0.01;
     std::vector<Rect> placed;  // footprints in this room
+    std::vector<bool> placed_table;
     const int items = UniformInt(rng, 0, o.max_furniture_per_room);
     for (int item = 0; item < items; ++item) {
       const bool table = rng.Uniform() < 0.4;
@@ -294,6 +297,9 @@ World GenerateApartment(int rooms, std::uint64_t seed, const ApartmentOptions& o
         double d = Snap(table ? rng.Uniform(0.65, 0.9) : rng.Uniform(0.4, 0.6), kGrid_m);
         if (rng.Uniform() < 0.5) std::swap(w, d);
         Rect f{};
+        // A table's legs (inset 5 cm) stand clear of lint's clutter trap: at least the body's
+        // diameter plus LintOptions::trap_margin_m of free floor to every wall and door jamb.
+        const double wall_c = table ? std::max(c, wall_c_table) : c;
         if (flush) {
           // Against one of the four walls, sunk 2 cm into it so the union joins them, and
           // ≥ clearance from the two walls across its ends.
@@ -315,26 +321,31 @@ World GenerateApartment(int rooms, std::uint64_t seed, const ApartmentOptions& o
           // The room must stay passable across the item: ≥ clearance to the opposite wall.
           if ((along_x ? inner.h() : inner.w()) - depth < c + 2.0 * robot_r) continue;
         } else {
-          const double x_lo = inner.x0 + c, x_hi = inner.x1 - c - w;
-          const double y_lo = inner.y0 + c, y_hi = inner.y1 - c - d;
+          const double x_lo = inner.x0 + wall_c, x_hi = inner.x1 - wall_c - w;
+          const double y_lo = inner.y0 + wall_c, y_hi = inner.y1 - wall_c - d;
           if (x_hi < x_lo || y_hi < y_lo) continue;
           const double x = Snap(rng.Uniform(x_lo, x_hi), kGrid_m);
           const double y = Snap(rng.Uniform(y_lo, y_hi), kGrid_m);
           f = {x, y, x + w, y + d};
-          if (f.x0 < x_lo - 1e-9 || f.x1 > inner.x1 - c + 1e-9 || f.y0 < y_lo - 1e-9 ||
-              f.y1 > inner.y1 - c + 1e-9) {
+          if (f.x0 < x_lo - 1e-9 || f.x1 > inner.x1 - wall_c + 1e-9 || f.y0 < y_lo - 1e-9 ||
+              f.y1 > inner.y1 - wall_c + 1e-9) {
             continue;
           }
         }
         bool ok = RectPointDistance(f, start) >= robot_r + c;
-        for (const Rect& other : placed) ok = ok && RectDistance(f, other) >= c;
+        for (std::size_t k = 0; k < placed.size(); ++k) {
+          // Between a table and any other piece, the table's clearance (its legs are clutter).
+          const double need = table || placed_table[k] ? std::max(c, wall_c_table) : c;
+          ok = ok && RectDistance(f, placed[k]) >= need;
+        }
         for (const Door& door : doors) {
           const Rect opening{std::min(door.a.x, door.b.x), std::min(door.a.y, door.b.y),
                              std::max(door.a.x, door.b.x), std::max(door.a.y, door.b.y)};
-          ok = ok && RectDistance(f, opening) >= c;
+          ok = ok && RectDistance(f, opening) >= wall_c;
         }
         if (!ok) continue;
         placed.push_back(f);
+        placed_table.push_back(table);
         if (table) {
           // Four legs inset 5 cm from the table-top corners: the sizes above leave ≥ 0.5 m of
           // free space between neighbouring legs (0.65 − 2·0.05 − 2·0.025).

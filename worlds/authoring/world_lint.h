@@ -36,14 +36,14 @@ struct LintOptions {
   // Free regions whose area available to the robot's centre is below this are ignored
   // (numerical slivers of the erosion).
   double min_region_area_m2{1e-4};
-  // Clutter traps: a circle (a table or chair leg) whose free gap to a wall is at least the
-  // robot's diameter (it can drive in) but less than the diameter plus this margin. 0.15 m
-  // is the default vacuum controller's edge-cleaning distance (0.12 m) plus a few
-  // centimetres of wiggle: such a leg stands in the path of every edge pass along that wall
-  // and pens the robot between leg and wall. The wall follower at its default 0.25 m set
-  // distance runs its body's outer edge 0.59 m from the wall and meets legs up to about
-  // 0.6 m out (issue 11's table): lint with 0.3 m for it.
-  double trap_margin_m{0.15};
+  // Clutter traps (issue 11: "legs closer to a wall than the body's diameter plus margin"): a
+  // circle (a table or chair leg) whose free gap to a wall is at least the robot's diameter
+  // (it can drive in) but less than the diameter plus this margin. 0.3 m: the wall follower
+  // at its default 0.25 m set distance runs its body's outer edge 0.59 m from the wall, so a
+  // leg whose surface stands up to 0.64 m out (the issue's table 0.6 m from the wall: gap
+  // 0.575 m) is met by every pass along that wall and pens the robot between leg and wall.
+  // The issue's table at 1.0 m is clean.
+  double trap_margin_m{0.3};
 };
 
 // Warnings in a deterministic order (kind, then location). `map` is ComputeTrueMap(world).

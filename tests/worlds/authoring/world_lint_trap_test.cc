@@ -49,8 +49,9 @@ TEST(WorldLintTrapTest, LegsTooCloseToAWallToPassAreAClutterGap) {
 }
 
 TEST(WorldLintTrapTest, LegsTheBodyPassesOnlyTightlyAreATrap) {
-  // Gaps 0.375 and 0.475 m: ≥ 0.34 m diameter, < 0.34 + 0.15 m.
-  for (double d : {0.40, 0.50}) {
+  // Gaps 0.375, 0.475 and 0.575 m: ≥ 0.34 m diameter, < 0.34 + 0.3 m. 0.6 m from the wall
+  // is the table, which the follower circled for most of a run.
+  for (double d : {0.40, 0.50, 0.60}) {
     const auto traps = Of(RoomWithLegs(d), LintKind::kClutterTrap);
     ASSERT_EQ(traps.size(), 2u) << d;
     EXPECT_NEAR(traps[0].value, d - 0.025, 1e-9);
@@ -59,18 +60,18 @@ TEST(WorldLintTrapTest, LegsTheBodyPassesOnlyTightlyAreATrap) {
 }
 
 TEST(WorldLintTrapTest, LegsWithRoomToSpareAreClean) {
-  // Gaps 0.575 and 0.975 m: more than 0.34 + 0.15 m.
-  for (double d : {0.6, 1.0}) {
+  // Gaps 0.675 and 0.975 m: more than 0.34 + 0.3 m (1.0 m is the table moved away,
+  // which gave 0 bumps and every wall seen).
+  for (double d : {0.7, 1.0}) {
     EXPECT_TRUE(Of(RoomWithLegs(d), LintKind::kClutterTrap).empty()) << d;
     EXPECT_TRUE(Of(RoomWithLegs(d), LintKind::kClutterGap).empty()) << d;
   }
-  // The margin is an option: for a follower 0.25 m off the wall, 0.3 m flags the 0.6 m legs
-  // (gap 0.575 m < 0.64 m).
-  LintOptions follower;
-  follower.trap_margin_m = 0.3;
+  // The margin is an option: 0.15 m lets the 0.6 m legs pass (gap 0.575 m ≥ 0.49 m).
+  LintOptions tight;
+  tight.trap_margin_m = 0.15;
   const World w = RoomWithLegs(0.6);
-  const auto ws = LintWorld(w, ComputeTrueMap(w), follower);
-  EXPECT_EQ(std::count_if(ws.begin(), ws.end(), [](const LintWarning& x) { return x.kind == LintKind::kClutterTrap; }), 2);
+  const auto ws = LintWorld(w, ComputeTrueMap(w), tight);
+  EXPECT_EQ(std::count_if(ws.begin(), ws.end(), [](const LintWarning& x) { return x.kind == LintKind::kClutterTrap; }), 0);
 }
 
 TEST(WorldLintTrapTest, LegsCloserThanTheBodyToEachOtherAreAClutterGap) {
