@@ -143,11 +143,6 @@ void CoverageEvaluator::Add(const StepRecord& s) {
     bumps_.resize(bin + 1, 0);
   }
   new_m2_[bin] += tracker_.Visit(s.truth.translation());
-  if (s.time_s >= next_sample_s_ - 1e-9) {
-    samples_.push_back(s.truth.translation());
-    prefix_.push_back(prefix_.back() + s.truth.translation());
-    next_sample_s_ += 0.1;
-  }
   const double f = tracker_.fraction();
   if (!m_.time_to_50_s && f >= 0.5) m_.time_to_50_s = s.time_s;
   if (!m_.time_to_90_s && f >= 0.9) m_.time_to_90_s = s.time_s;
@@ -175,8 +170,6 @@ void CoverageEvaluator::Add(const StepRecord& s) {
 CoverageMetrics CoverageEvaluator::Finish(CoverageGrid* grid) const {
   CoverageMetrics m = m_;
   const TrapWindowDef& traps = traps_;
-  const std::vector<Vec2>& samples = samples_;
-  const std::vector<Vec2>& prefix = prefix_;
   const double duration_s = started_ ? last_time_s_ : 0.0;
   const auto seconds = static_cast<std::size_t>(std::ceil(duration_s)) + 1;
   std::vector<double> new_m2 = new_m2_, pivot_s = pivot_s_;
@@ -203,26 +196,15 @@ CoverageMetrics CoverageEvaluator::Finish(CoverageGrid* grid) const {
         win_bumps -= bumps[k - w];
       }
       if (k + 1 < w || static_cast<double>(k + 1) > duration_s + 1e-9) continue;
-      const bool busy = win_bumps >= traps.bumps || win_pivot >= traps.pivot_s;
-      if (!(win_new < traps.min_new_floor_m2 && busy)) continue;
+      if (!(win_new < traps.min_new_floor_m2)) continue;
       ++m.low_gain_windows;
+      const bool busy = win_bumps >= traps.bumps || win_pivot >= traps.pivot_s;
+      if (!busy) continue;
       const double start = static_cast<double>(k + 1 - w), end = static_cast<double>(k + 1);
-      // Samples of [start, end): indices start·10 … end·10 − 1.
-      const auto s0 = std::min(samples.size(), static_cast<std::size_t>(std::llround(start * 10.0)));
-      const auto s1 = std::min(samples.size(), static_cast<std::size_t>(std::llround(end * 10.0)));
-      bool confined = s1 > s0;
-      if (confined) {
-        const Vec2 mean = (prefix[s1] - prefix[s0]) / static_cast<double>(s1 - s0);
-        for (std::size_t i = s0; i < s1 && confined; ++i) {
-          confined = Distance(samples[i], mean) <= traps.confinement_radius_m;
-        }
-      }
-      if (confined) {
-        ++m.trap_windows;
-        if (!m.first_trap_s) m.first_trap_s = start;
-        m.trapped_s += end - std::max(start, trapped_until);
-        trapped_until = end;
-      }
+      ++m.trap_windows;
+      if (!m.first_trap_s) m.first_trap_s = start;
+      m.trapped_s += end - std::max(start, trapped_until);
+      trapped_until = end;
     }
   }
   if (grid) *grid = tracker_.grid();
