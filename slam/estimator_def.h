@@ -25,8 +25,11 @@ struct EstimatorDef {
   double max_incidence_rad{kDefaultMaxIncidenceRad};
   // The filter's representation (ekf_slam.h): compressed gives the dense filter's estimate
   // (to rounding: tests/slam/ekf_compressed_test.cc) at a cost that does not grow with the
-  // map; `compressed.enabled = false` runs the dense reference.
-  CompressedOptions compressed{.enabled = true};
+  // map; `compressed.enabled = true` runs it. Off by default: in 600 s runs of the
+  // apartments the vacuum maps only part of the flat, the 2 m active part is a large share of
+  // that map, and the scenario loop ran 18–40 % slower compressed (README, "The compressed
+  // filter"); it pays off once the passive part dominates.
+  CompressedOptions compressed{.enabled = false};
   WallInitOptions wall_init;
   bool oracle_corners{true};       // initialise right-angle corners from a mapped wall
   RectilinearOptions rectilinear;  // the rectilinear prior (both associations)
