@@ -113,7 +113,9 @@ void ExpectHealthy(const Eigen::Matrix3d& P, const Pose2& pose, double t, bool d
   ASSERT_LE((P - P.transpose()).cwiseAbs().maxCoeff(), 1e-12 * scale) << "at t = " << t;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(P);
   ASSERT_GE(eig.eigenvalues()(0), -1e-12 * scale) << "at t = " << t << ":\n" << P;
-  if (definite) ASSERT_TRUE(slam::IsPositiveDefinite(P)) << "at t = " << t << ":\n" << P;
+  if (definite) {
+    ASSERT_TRUE(slam::IsPositiveDefinite(P)) << "at t = " << t << ":\n" << P;
+  }
 }
 
 class LongRunHealthTest : public ::testing::TestWithParam<int> {};
