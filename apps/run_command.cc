@@ -4,10 +4,16 @@
 
 #include <cerrno>
 #include <cmath>
+#include <condition_variable>
 #include <csignal>
 #include <cstring>
 #include <cstdio>
+#include <deque>
+#include <exception>
 #include <fstream>
+#include <functional>
+#include <mutex>
+#include <thread>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -217,6 +223,85 @@ class InterruptGuard {
   struct sigaction previous_ {};
 };
 
+// Draws the run's frames on a thread of its own, so that the simulation, the estimator and
+// the scenes of the next frames go on while a frame is drawn, read back and handed to its
+// writers (issue 14). Scenes are drawn in the order they were pushed; `sink` gets each
+// drawn frame with its index, on the drawing thread. An exception there (a writer's
+// RenderError: ffmpeg stopped) is rethrown by the next Push or by Finish.
+class FrameThread {
+ public:
+  using Sink = std::function<void(const render::Image& frame, std::int64_t index)>;
+  FrameThread(render::Renderer* renderer, Sink sink, std::size_t capacity = 3)
+      : renderer_(renderer), sink_(std::move(sink)), capacity_(capacity),
+        thread_([this] { Loop(); }) {}
+  // Without Finish (the run failed or was interrupted): the queued scenes are dropped.
+  ~FrameThread() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      closing_ = true;
+      queue_.clear();
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  FrameThread(const FrameThread&) = delete;
+  FrameThread& operator=(const FrameThread&) = delete;
+
+  // Queues a scene; waits while `capacity` scenes wait to be drawn.
+  void Push(render::Scene scene) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait(lock, [this] { return queue_.size() < capacity_ || error_; });
+    if (error_) std::rethrow_exception(error_);
+    queue_.push_back(std::move(scene));
+    lock.unlock();
+    cv_.notify_all();
+  }
+  // Draws the queued scenes and stops the thread.
+  void Finish() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      closing_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  void Loop() {
+    for (std::int64_t index = 0;; ++index) {
+      render::Scene scene;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cv_.wait(lock, [this] { return !queue_.empty() || closing_; });
+        if (queue_.empty()) return;
+        scene = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      cv_.notify_all();
+      try {
+        sink_(renderer_->Draw(scene), index);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        error_ = std::current_exception();
+        queue_.clear();
+        cv_.notify_all();
+        return;
+      }
+    }
+  }
+
+  render::Renderer* renderer_;
+  Sink sink_;
+  std::size_t capacity_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<render::Scene> queue_;
+  bool closing_{false};
+  std::exception_ptr error_;
+  std::thread thread_;  // last: started once everything above is set up
+};
+
 // --png final.png lands in --out; a path with a directory part is used as given.
 std::string InOutDir(const std::string& path, const std::string& out_dir) {
   if (path.empty() || std::filesystem::path(path).has_parent_path()) return path;
@@ -330,40 +415,42 @@ int RunCommand(const RunOptions& options) {
     video = std::make_unique<render::VideoWriter>(vo);
   }
 
-  // Frames are drawn on this thread; the video writer converts and pipes them to ffmpeg and
-  // the PNG pool encodes them on threads of their own, so drawing, encoding and the
-  // simulation overlap on the machine's cores.
+  // Frames are drawn on a thread of their own (FrameThread); the video writer converts and
+  // pipes them to ffmpeg and the PNG pool encodes them on threads of their own, so the
+  // simulation, drawing, encoding and ffmpeg overlap on the machine's cores.
   std::unique_ptr<render::PngWriterPool> pngs;
   if (!o.frames_dir.empty()) pngs = std::make_unique<render::PngWriterPool>();
+  std::unique_ptr<FrameThread> frames;  // destroyed (stopped) before the writers it feeds
+  if (pngs || video) {
+    frames = std::make_unique<FrameThread>(
+        renderer.get(), [&](const render::Image& image, std::int64_t index) {
+          if (pngs) {
+            char name[32];
+            std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(index));
+            pngs->Write(image, (std::filesystem::path(o.frames_dir) / name).string());
+          }
+          if (video) video->AddFrame(image);
+        });
+  }
   StepObserver observer;
   render::FrameClock clock(o.fps, o.speedup);
-  std::int64_t frame_index = 0;
   {
     observer = [&](const StepView& view) {
       trajectory_rows.Add(view.step);
       tum_rows.Add(view.step);
       step_metrics.Add(view.step);
       if (scenes) scenes->Add(view.step);
-      if (!(pngs || video) || !clock.Due(view.sim.time_s())) return;
-      const render::Image& image = renderer->Draw(scenes->Build(view, o.speedup));
-      if (pngs) {
-        char name[32];
-        std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(frame_index));
-        pngs->Write(image, (std::filesystem::path(o.frames_dir) / name).string());
-      }
-      if (video) {
-        // A SIGINT sent to ffmpeg as well (it has a process group of its own, but a user
-        // can signal it) stops its reading: the frame that finds the pipe closed belongs
-        // to the interrupted run, not to a fault.
+      if (!frames || !clock.Due(view.sim.time_s())) return;
+      // A SIGINT sent to ffmpeg as well (it has a process group of its own, but a user can
+      // signal it) stops its reading: the frame that finds the pipe closed belongs to the
+      // interrupted run, not to a fault.
+      if (g_interrupted) throw Interrupted{view.sim.time_s()};
+      try {
+        frames->Push(scenes->Build(view, o.speedup));
+      } catch (const render::RenderError&) {
         if (g_interrupted) throw Interrupted{view.sim.time_s()};
-        try {
-          video->AddFrame(image);
-        } catch (const render::RenderError&) {
-          if (g_interrupted) throw Interrupted{view.sim.time_s()};
-          throw;
-        }
+        throw;
       }
-      ++frame_index;
       while (clock.Due(view.sim.time_s())) clock.Advance();
     };
   }
@@ -376,6 +463,14 @@ int RunCommand(const RunOptions& options) {
         bar.Update(f);
         if (g_interrupted) throw Interrupted{f * config.duration_s};
       }, {}, StepStorage::kStream);
+      if (frames) {
+        try {
+          frames->Finish();  // the frames still queued
+        } catch (const render::RenderError&) {
+          if (g_interrupted) throw Interrupted{config.duration_s};
+          throw;
+        }
+      }
     } catch (const Interrupted& stop) {
       bar.Finish();
       std::fprintf(stderr,

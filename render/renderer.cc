@@ -495,12 +495,12 @@ struct Renderer::Impl {
            i < lists.offsets[t + 1] - common_suffix[static_cast<std::size_t>(t)]; ++i) {
         const TriangleRef& ref = lists.refs[i];
         if (ref.role == 1) continue;
+        // Only the tile's rows of blocks are visited (a long triangle crosses many tiles).
         ForEachCellSpan(&v[ref.vertex], kBlock, [&](int b, int a0, int a1) {
-          if (b < b_lo || b > b_hi) return;
           a0 = std::max(a0, a_lo);
           a1 = std::min(a1, a_hi);
           if (a0 <= a1) std::fill(blocks.begin() + b * bx + a0, blocks.begin() + b * bx + a1 + 1, 1);
-        });
+        }, b_lo, b_hi);
       }
     };
     for (std::size_t t = 0; t < tile_changed.size(); ++t) {
@@ -588,8 +588,10 @@ struct Renderer::Impl {
     ForEachCellSpan(t, kTile, fn);
   }
   // Same on a grid of `cell` × `cell` pixel cells.
+  // Only the rows [row_lo, row_hi] when given (the same calls as without, minus the others).
   template <typename Fn>
-  void ForEachCellSpan(const Vertex* t, int cell, Fn fn) const {
+  void ForEachCellSpan(const Vertex* t, int cell, Fn fn, int row_lo = 0,
+                       int row_hi = std::numeric_limits<int>::max()) const {
     const int tx = (options.width_px + cell - 1) / cell, ty = (options.height_px + cell - 1) / cell;
     const float w = static_cast<float>(options.width_px), h = static_cast<float>(options.height_px);
     const float x0 = std::min({t[0].x, t[1].x, t[2].x}) - kMargin;
@@ -597,8 +599,8 @@ struct Renderer::Impl {
     const float y0 = std::min({t[0].y, t[1].y, t[2].y}) - kMargin;
     const float y1 = std::max({t[0].y, t[1].y, t[2].y}) + kMargin;
     if (!(x1 >= 0 && y1 >= 0 && x0 <= w && y0 <= h)) return;  // also drops NaN
-    const int b0 = std::clamp(static_cast<int>(std::floor(y0 / cell)), 0, ty - 1);
-    const int b1 = std::clamp(static_cast<int>(std::floor(y1 / cell)), 0, ty - 1);
+    const int b0 = std::max(row_lo, std::clamp(static_cast<int>(std::floor(y0 / cell)), 0, ty - 1));
+    const int b1 = std::min(row_hi, std::clamp(static_cast<int>(std::floor(y1 / cell)), 0, ty - 1));
     for (int b = b0; b <= b1; ++b) {
       // The triangle within the band [lo, hi] of this tile row grown by the margin.
       const float lo = static_cast<float>(b * cell) - kMargin;
