@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
+#include <thread>
 
 #include "apps/commands.h"
 #include "apps/file_hash.h"
@@ -89,10 +90,11 @@ std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<st
 
 // A whole sweep's report, from the files just written: every figure is computed from the
 // same text a merge reads, so a merged sweep and a single-machine one agree byte for byte.
-void Report(const fs::path& dir, bool plots, const std::string& python, bool quiet) {
+void Report(const fs::path& dir, bool plots, const std::string& python, bool quiet,
+            int threads) {
   const McShard whole = ReadShard(dir);
   WriteReport(dir, whole);
-  if (plots) WritePlots(dir, python);
+  if (plots) WritePlots(dir, python, threads);
   if (!quiet) std::printf("%s", ReportLines(whole).c_str());
 }
 
@@ -164,7 +166,8 @@ int McCommand(const McOptions& o) {
 
   WriteShard(dir, shard);
   if (whole) {
-    Report(dir, o.plots, python, o.run.quiet);
+    Report(dir, o.plots, python, o.run.quiet,
+           o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()));
   } else if (!o.run.quiet) {
     std::printf("mc shard %d/%d: %zu seeds x %zu estimators into %s; merge the %d shards with "
                 "irslam mc-merge\n",
@@ -186,7 +189,7 @@ int McMergeCommand(const McMergeOptions& o) {
                    o.overwrite);
   const std::string python = o.plots ? FindPlotPython() : "";
   WriteShard(o.out_dir, merged);
-  Report(o.out_dir, o.plots, python, o.quiet);
+  Report(o.out_dir, o.plots, python, o.quiet, static_cast<int>(std::thread::hardware_concurrency()));
   return 0;
 }
 

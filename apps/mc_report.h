@@ -85,10 +85,13 @@ std::string ReportLines(const McShard& sweep);
 
 // Draws anees.png, errors_<estimator>.png and ate_boxplot.png from the report's CSVs with
 // matplotlib (scripts/mc_plots.py, built into the program). `python` from FindPlotPython.
-void WritePlots(const std::filesystem::path& dir, const std::string& python);
+// With `processes` ≥ 2 the plots are split between two Python processes that run at once
+// (the same bytes: each figure is drawn on its own): the plots are the serial end of a sweep.
+void WritePlots(const std::filesystem::path& dir, const std::string& python, int processes = 1);
 // The Python interpreter that has matplotlib: $IRSLAM_PYTHON, else python3 on PATH, else
 // /usr/bin/python3 (Debian's, where python3-matplotlib installs). Throws UsageError saying
-// how to get it (or to pass --no-plots) when none has it.
+// how to get it (or to pass --no-plots) when none has it. The check finds the package
+// without importing it (an import costs about a second before the runs start).
 std::string FindPlotPython();
 
 }  // namespace irslam::app

@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Plots of an `irslam mc` sweep, drawn from its CSVs with matplotlib (Debian python3-matplotlib).
 
-    python3 scripts/mc_plots.py OUT_DIR      # OUT_DIR of irslam mc or irslam mc-merge
+    python3 scripts/mc_plots.py OUT_DIR [PLOTS]   # OUT_DIR of irslam mc or irslam mc-merge
+
+PLOTS: a comma-separated subset of anees,errors,ate (default: all; irslam mc draws them in two
+processes at once when it has two threads or more).
 
 irslam mc runs this itself (the program carries a copy); run it by hand to redraw the plots.
 Writes into OUT_DIR:
@@ -142,15 +145,23 @@ def plot_ate(out_dir, summary, runs):
     plt.close(fig)
 
 
+PLOTS = {"anees": (plot_anees, "nees.csv"), "errors": (plot_errors, "errors.csv"),
+         "ate": (plot_ate, "runs.csv")}
+
+
 def main():
-    if len(sys.argv) != 2:
-        sys.exit("usage: mc_plots.py OUT_DIR")
+    if len(sys.argv) not in (2, 3):
+        sys.exit("usage: mc_plots.py OUT_DIR [PLOTS]")
     out_dir = sys.argv[1]
+    names = sys.argv[2].split(",") if len(sys.argv) == 3 else ["anees", "errors", "ate"]
+    unknown = [n for n in names if n not in PLOTS]
+    if unknown:
+        sys.exit("mc_plots.py: unknown plot %s, expected some of anees,errors,ate" % unknown[0])
     with open(os.path.join(out_dir, "summary.json")) as f:
         summary = json.load(f)
-    plot_anees(out_dir, summary, read_rows(os.path.join(out_dir, "nees.csv")))
-    plot_errors(out_dir, summary, read_rows(os.path.join(out_dir, "errors.csv")))
-    plot_ate(out_dir, summary, read_rows(os.path.join(out_dir, "runs.csv")))
+    for name in names:
+        plot, csv_name = PLOTS[name]
+        plot(out_dir, summary, read_rows(os.path.join(out_dir, csv_name)))
 
 
 if __name__ == "__main__":
