@@ -3,37 +3,13 @@
 #include <algorithm>
 #include <limits>
 
-#include <boost/geometry.hpp>
-#include <boost/geometry/geometries/multi_polygon.hpp>
-#include <boost/geometry/geometries/point_xy.hpp>
-#include <boost/geometry/geometries/polygon.hpp>
-
+#include "worlds/boost_geometry.h"
 #include "worlds/world_error.h"
 
 namespace irslam::worlds {
 namespace {
 
-namespace bg = boost::geometry;
-using BgPoint = bg::model::d2::point_xy<double>;
-using BgPolygon = bg::model::polygon<BgPoint>;  // clockwise outer ring, closed
-using BgMulti = bg::model::multi_polygon<BgPolygon>;
-using BgRing = BgPolygon::ring_type;
-
 constexpr int kArcSegments = 72;
-
-BgRing ToRing(const Ring& ring) {
-  BgRing out;
-  for (Vec2 p : ring) out.push_back(BgPoint(p.x, p.y));
-  if (!ring.empty()) out.push_back(BgPoint(ring.front().x, ring.front().y));
-  return out;
-}
-
-Ring FromRing(const BgRing& ring) {
-  Ring out;
-  for (const BgPoint& p : ring) out.push_back({bg::get<0>(p), bg::get<1>(p)});
-  if (out.size() > 1 && out.front() == out.back()) out.pop_back();
-  return out;
-}
 
 std::vector<FloorPolygon> FromMulti(const BgMulti& multi) {
   std::vector<FloorPolygon> out;

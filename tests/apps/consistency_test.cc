@@ -1,6 +1,7 @@
 // Filter consistency over Monte Carlo runs in the Box2D loop (issue 3, SPEC §6): FEJ's pose
 // ANEES lies inside the two-sided 95 % band of χ²_{3N}/N; the standard EKF's is reported.
 #include <cstdio>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -11,14 +12,21 @@
 namespace irslam::app {
 namespace {
 
-MonteCarloResult RunFifty(const std::string& estimator) {
-  const worlds::World world = worlds::LoadWorld(std::string(IRSLAM_SOURCE_DIR) + "/worlds/rectangle.json");
-  RunConfig config;
+// `runs` Monte Carlo runs of `config` with oracle association in worlds/NAME.json, seeds from
+// 1000 on.
+MonteCarloResult OracleRuns(const std::string& name, RunConfig config, int runs) {
+  const worlds::World world =
+      worlds::LoadWorld(std::string(IRSLAM_SOURCE_DIR) + "/worlds/" + name + ".json");
   config.seed = 1000;
+  config.association = AssociationKind::kOracle;
+  return RunMonteCarlo(world, worlds::ComputeTrueMap(world), config, runs, 0);
+}
+
+MonteCarloResult RunFifty(const std::string& estimator) {
+  RunConfig config;
   config.duration_s = 120.0;
   config.estimator = ParseEstimatorKind(estimator);
-  config.association = AssociationKind::kOracle;
-  return RunMonteCarlo(world, worlds::ComputeTrueMap(world), config, 50, 0);
+  return OracleRuns("rectangle", config, 50);
 }
 
 TEST(ConsistencyTest, FejPoseAneesOverFiftyRunsLiesInTheChiSquareBand) {
@@ -44,15 +52,12 @@ TEST(ConsistencyTest, FejPoseAneesOverFiftyRunsLiesInTheChiSquareBand) {
 // 300 s; without it the same runs are overconfident by two orders of magnitude (measured
 // 292), which shows the check can see the failure it is about.
 MonteCarloResult RunVacuum(double contact_slip_sigma_rel) {
-  const worlds::World world = worlds::LoadWorld(std::string(IRSLAM_SOURCE_DIR) + "/worlds/l_room.json");
   RunConfig config;
-  config.seed = 1000;
   config.duration_s = 300.0;
   config.controller.kind = "vacuum";
   config.estimator = EstimatorKind::kFej;
-  config.association = AssociationKind::kOracle;
   config.contact_slip_sigma_rel = contact_slip_sigma_rel;
-  return RunMonteCarlo(world, worlds::ComputeTrueMap(world), config, 20, 0);
+  return OracleRuns("l_room", config, 20);
 }
 
 TEST(ConsistencyTest, VacuumDrivingWithBumpsStaysInTheBandWhenContactSlipIsModelled) {

@@ -10,6 +10,7 @@
 
 #include "apps/output_guard.h"
 #include "apps/run_config_io.h"
+#include "tests/apps/run_config_text.h"
 
 namespace irslam::app {
 namespace {
@@ -29,40 +30,31 @@ std::string Replaced(std::string text, const std::string& from, const std::strin
   return text;
 }
 
-std::string Message(const std::string& text) {
-  try {
-    RunConfigFromJson(text, "c.json");
-  } catch (const UsageError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
-TEST(RunConfigHostileTest, TheValidTextReads) { EXPECT_EQ(Message(Valid()), "(no error)"); }
+TEST(RunConfigHostileTest, TheValidTextReads) { EXPECT_EQ(ConfigReadMessage(Valid()), "(no error)"); }
 
 TEST(RunConfigHostileTest, DeepNestingIsRefusedNotAStackOverflow) {
   const std::size_t n = 300000;
   const std::string arrays = std::string(n, '[') + std::string(n, ']');
-  EXPECT_EQ(Message(Replaced(Valid(), "\"seed\": 1", "\"seed\": " + arrays)),
+  EXPECT_EQ(ConfigReadMessage(Replaced(Valid(), "\"seed\": 1", "\"seed\": " + arrays)),
             "c.json: expected at most 16 levels of nesting (config.json has 4)");
   std::string objects;
   for (std::size_t k = 0; k < 100000; ++k) objects += "{\"a\":";
   objects += "1" + std::string(100000, '}');
-  EXPECT_EQ(Message(Replaced(Valid(), "\"seed\": 1", "\"seed\": 1, \"zz\": " + objects)),
+  EXPECT_EQ(ConfigReadMessage(Replaced(Valid(), "\"seed\": 1", "\"seed\": 1, \"zz\": " + objects)),
             "c.json: expected at most 16 levels of nesting (config.json has 4)");
   // At the limit it is the schema that refuses it, not the parser.
   const std::string sixteen = std::string(14, '[') + std::string(14, ']');
-  EXPECT_EQ(Message(Replaced(Valid(), "\"max_branches\": 8", "\"max_branches\": " + sixteen)),
+  EXPECT_EQ(ConfigReadMessage(Replaced(Valid(), "\"max_branches\": 8", "\"max_branches\": " + sixteen)),
             "c.json: /estimator/scenario/max_branches: expected branches (an integer) in [1, 1000], "
             "got an array of 1 value");
 }
 
 TEST(RunConfigHostileTest, AKeyGivenTwiceIsRefusedNotTheLastOneTaken) {
-  EXPECT_EQ(Message(Replaced(Valid(), "\"seed\": 1", "\"seed\": 1, \"seed\": 2")),
+  EXPECT_EQ(ConfigReadMessage(Replaced(Valid(), "\"seed\": 1", "\"seed\": 1, \"seed\": 2")),
             "c.json: /seed: expected each key once, got it again");
-  EXPECT_EQ(Message(Replaced(Valid(), "\"kind\": \"none\"", "\"kind\": \"none\", \"kind\": \"fej\"")),
+  EXPECT_EQ(ConfigReadMessage(Replaced(Valid(), "\"kind\": \"none\"", "\"kind\": \"none\", \"kind\": \"fej\"")),
             "c.json: /estimator/kind: expected each key once, got it again");
-  EXPECT_EQ(Message(Replaced(Valid(), "\"script\": []", "\"script\": [{\"wait_s\": 1}, {\"wait_s\": 1, \"wait_s\": 2}]")),
+  EXPECT_EQ(ConfigReadMessage(Replaced(Valid(), "\"script\": []", "\"script\": [{\"wait_s\": 1}, {\"wait_s\": 1, \"wait_s\": 2}]")),
             "c.json: /controller/script/1/wait_s: expected each key once, got it again");
 }
 
@@ -70,23 +62,23 @@ TEST(RunConfigHostileTest, LargeValuesAreDescribedNotDumped) {
   std::string big = "[0";
   for (int k = 1; k < 100000; ++k) big += ",0";
   big += "]";
-  EXPECT_EQ(Message(Replaced(Valid(), "\"seed\": 1", "\"seed\": " + big)),
+  EXPECT_EQ(ConfigReadMessage(Replaced(Valid(), "\"seed\": 1", "\"seed\": " + big)),
             "c.json: /seed: expected a non-negative integer below 2^64, got an array of 100000 values");
-  const std::string m = Message(Replaced(Valid(), "\"kind\": \"none\"", "\"kind\": \"" + std::string(5000, 'x') + "\""));
+  const std::string m = ConfigReadMessage(Replaced(Valid(), "\"kind\": \"none\"", "\"kind\": \"" + std::string(5000, 'x') + "\""));
   EXPECT_LT(m.size(), 200u) << m;
   EXPECT_NE(m.find("c.json: /estimator/kind: expected one of none, ekf, fej, got \"xxx"), std::string::npos) << m;
 }
 
 TEST(RunConfigHostileTest, WrongTypesOfTheFreeTextKeysAreUsageErrors) {
-  EXPECT_EQ(Message(Replaced(Valid(), "\"version\": \"irslam test\"", "\"version\": 5")),
+  EXPECT_EQ(ConfigReadMessage(Replaced(Valid(), "\"version\": \"irslam test\"", "\"version\": 5")),
             "c.json: /version: expected a string (the irslam that wrote it), got 5");
-  EXPECT_EQ(Message(Replaced(Valid(), "\"name\": \"rectangle\"", "\"name\": [1]")),
+  EXPECT_EQ(ConfigReadMessage(Replaced(Valid(), "\"name\": \"rectangle\"", "\"name\": [1]")),
             "c.json: /world/name: expected a string, got an array of 1 value");
 }
 
 TEST(RunConfigHostileTest, OversizedTextIsRefusedBeforeParsing) {
   const std::string huge = Valid() + std::string(9u << 20, ' ');
-  EXPECT_EQ(Message(huge).rfind("c.json: expected a config.json of at most 8 MiB", 0), 0u) << Message(huge);
+  EXPECT_EQ(ConfigReadMessage(huge).rfind("c.json: expected a config.json of at most 8 MiB", 0), 0u) << ConfigReadMessage(huge);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/output_guard.h"
+#include "tests/apps/run_config_text.h"
 
 namespace irslam::app {
 namespace {
@@ -27,15 +28,6 @@ RunConfigFile Example() {
   f.world = {"worlds/l_room.json", std::string(64, 'a'), "l-room"};
   f.version = "irslam test";
   return f;
-}
-
-std::string Message(const std::string& text) {
-  try {
-    RunConfigFromJson(text, "c.json");
-  } catch (const UsageError& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 std::string Edited(const std::function<void(nlohmann::ordered_json&)>& edit) {
@@ -63,7 +55,7 @@ TEST(RunConfigIoTest, EveryKeyReadsBackToTheSameConfiguration) {
 }
 
 TEST(RunConfigIoTest, UnknownKeyNamesTheClosestKnownOne) {
-  const std::string m = Message(Edited([](auto& j) {
+  const std::string m = ConfigReadMessage(Edited([](auto& j) {
     j["estimator"]["scenario"]["max_branchs"] = 8;
     j["estimator"]["scenario"].erase("max_branches");
   }));
@@ -71,30 +63,30 @@ TEST(RunConfigIoTest, UnknownKeyNamesTheClosestKnownOne) {
 }
 
 TEST(RunConfigIoTest, WrongValuesNameTheFileTheKeyAndTheValidValues) {
-  EXPECT_EQ(Message(Edited([](auto& j) { j["estimator"]["kind"] = "kalman"; })),
+  EXPECT_EQ(ConfigReadMessage(Edited([](auto& j) { j["estimator"]["kind"] = "kalman"; })),
             "c.json: /estimator/kind: expected one of none, ekf, fej, got \"kalman\"");
-  EXPECT_EQ(Message(Edited([](auto& j) { j["duration_s"] = -5; })),
+  EXPECT_EQ(ConfigReadMessage(Edited([](auto& j) { j["duration_s"] = -5; })),
             "c.json: /duration_s: expected simulated seconds in (0, 86400], got -5");
-  EXPECT_EQ(Message(Edited([](auto& j) { j["estimator"]["scenario"]["max_branches"] = 2.5; })),
+  EXPECT_EQ(ConfigReadMessage(Edited([](auto& j) { j["estimator"]["scenario"]["max_branches"] = 2.5; })),
             "c.json: /estimator/scenario/max_branches: expected branches (an integer) in [1, 1000], got 2.5");
-  EXPECT_EQ(Message(Edited([](auto& j) { j["estimator"]["model_spot"] = "yes"; })),
+  EXPECT_EQ(ConfigReadMessage(Edited([](auto& j) { j["estimator"]["model_spot"] = "yes"; })),
             "c.json: /estimator/model_spot: expected true or false, got \"yes\"");
-  EXPECT_EQ(Message(Edited([](auto& j) { j["seed"] = -1; })),
+  EXPECT_EQ(ConfigReadMessage(Edited([](auto& j) { j["seed"] = -1; })),
             "c.json: /seed: expected a non-negative integer below 2^64, got -1");
-  EXPECT_EQ(Message(Edited([](auto& j) { j["controller"]["kind"] = "zigzag"; })),
+  EXPECT_EQ(ConfigReadMessage(Edited([](auto& j) { j["controller"]["kind"] = "zigzag"; })),
             "c.json: /controller/kind: expected one of vacuum, wall-follow, bounce, script, got \"zigzag\"");
 }
 
 TEST(RunConfigIoTest, MissingKeyIsAnErrorNotASilentDefault) {
-  EXPECT_EQ(Message(Edited([](auto& j) { j["estimator"]["scenario"].erase("health_chi2"); })),
+  EXPECT_EQ(ConfigReadMessage(Edited([](auto& j) { j["estimator"]["scenario"].erase("health_chi2"); })),
             "c.json: missing key /estimator/scenario/health_chi2 (a run's config.json lists every key; "
             "irslam run writes one)");
-  EXPECT_NE(Message("{\"seed\": 1}").find("c.json: /format: expected"), std::string::npos);
-  EXPECT_NE(Message("{not json").find("c.json: not valid JSON"), std::string::npos);
+  EXPECT_NE(ConfigReadMessage("{\"seed\": 1}").find("c.json: /format: expected"), std::string::npos);
+  EXPECT_NE(ConfigReadMessage("{not json").find("c.json: not valid JSON"), std::string::npos);
 }
 
 TEST(RunConfigIoTest, CalibratedOdometryNoiseMustBeThisBuildsConstants) {
-  const std::string m = Message(Edited([](auto& j) {
+  const std::string m = ConfigReadMessage(Edited([](auto& j) {
     j["estimator"]["odometry_noise"] = {{"source", "calibrated"}, {"a_u", 0.5}, {"b_u", 0.1}, {"correlation", 0.0}};
   }));
   EXPECT_NE(m.find("c.json: /estimator/odometry_noise: expected this build's calibrated values (a_u 0.0299"),

@@ -5,32 +5,13 @@
 #include <limits>
 #include <sstream>
 
-#include <boost/geometry.hpp>
-#include <boost/geometry/geometries/multi_polygon.hpp>
-#include <boost/geometry/geometries/point_xy.hpp>
-#include <boost/geometry/geometries/polygon.hpp>
 #include <boost/geometry/algorithms/point_on_surface.hpp>
 
+#include "worlds/boost_geometry.h"
 #include "worlds/polygon.h"
 
 namespace irslam::worlds {
 namespace {
-
-namespace bg = boost::geometry;
-using BgPoint = bg::model::d2::point_xy<double>;
-using BgPolygon = bg::model::polygon<BgPoint>;  // clockwise outer ring, closed
-using BgMulti = bg::model::multi_polygon<BgPolygon>;
-using BgRing = BgPolygon::ring_type;
-
-BgPoint ToBg(Vec2 v) { return {v.x, v.y}; }
-Vec2 FromBg(const BgPoint& p) { return {p.x(), p.y()}; }
-
-BgRing ToRing(const Ring& ring) {
-  BgRing out;
-  for (Vec2 p : ring) out.push_back(ToBg(p));
-  if (!ring.empty()) out.push_back(ToBg(ring.front()));
-  return out;
-}
 
 std::string Fmt(double v) {
   std::ostringstream out;
