@@ -18,6 +18,14 @@ foreach(target ${IRSLAM_LIBRARIES})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
 endforeach()
 
+# A sanitized build (IRSLAM_SANITIZE) installs libraries instrumented for the sanitizers:
+# whatever links them needs the sanitizer runtimes, so the package says so.
+if(IRSLAM_SANITIZE)
+  foreach(target ${IRSLAM_LIBRARIES})
+    target_link_options(${target} INTERFACE "$<INSTALL_INTERFACE:-fsanitize=${IRSLAM_SANITIZE}>")
+  endforeach()
+endif()
+
 install(TARGETS ${IRSLAM_LIBRARIES} EXPORT irslamTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
