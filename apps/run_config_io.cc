@@ -109,7 +109,11 @@ std::vector<engine::ScriptSegment> ScriptFromJson(const ordered_json& j) {
   std::vector<engine::ScriptSegment> script;
   for (const ordered_json& s : j) {
     if (!s.is_object() || s.size() != 1) throw bad;
-    const auto& [key, value] = *s.items().begin();
+    // The one member through the object's own iterator: `*s.items().begin()` would bind to
+    // an iteration proxy that dies with the statement (found by fuzz/run_config_fuzz, ASan:
+    // stack-use-after-scope).
+    const std::string key = s.begin().key();
+    const ordered_json& value = s.begin().value();
     if (!value.is_number() || !std::isfinite(value.get<double>())) throw bad;
     engine::ScriptSegment seg;
     const double v = value.get<double>();

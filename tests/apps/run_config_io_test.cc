@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/output_guard.h"
+#include "core/angle.h"
 #include "tests/apps/run_config_text.h"
 
 namespace irslam::app {
@@ -52,6 +53,28 @@ TEST(RunConfigIoTest, EveryKeyReadsBackToTheSameConfiguration) {
                           "\"gate_two_beams_chi2\": 9.21", "\"commit_log_ratio\": 6.9", "\"max_tracks\": 4"}) {
     EXPECT_NE(text.find(key), std::string::npos) << key << "\n" << text;
   }
+}
+
+// A scripted controller's segments read back as written. Reading them once bound a reference
+// to a temporary (fuzz/run_config_fuzz found it on its first seed: ASan stack-use-after-scope),
+// which only the sanitizer suite can see; the values are checked against the hand-written ones.
+TEST(RunConfigIoTest, ScriptSegmentsReadBackAsWritten) {
+  RunConfigFile f = Example();
+  f.config.controller.kind = "script";
+  using Kind = engine::ScriptSegment::Kind;
+  f.config.controller.script = {{Kind::kDrive, 0.5, 0.0, 0.0},
+                                {Kind::kTurn, 0.0, DegToRad(90.0), 0.0},
+                                {Kind::kWait, 0.0, 0.0, 1.5}};
+  const std::string text = RunConfigToJson(f);
+  const RunConfigFile back = RunConfigFromJson(text, "c.json");
+  ASSERT_EQ(back.config.controller.script.size(), 3u);
+  EXPECT_EQ(back.config.controller.script[0].kind, Kind::kDrive);
+  EXPECT_EQ(back.config.controller.script[0].distance_m, 0.5);
+  EXPECT_EQ(back.config.controller.script[1].kind, Kind::kTurn);
+  EXPECT_NEAR(back.config.controller.script[1].angle_rad, kPi / 2, 1e-15);
+  EXPECT_EQ(back.config.controller.script[2].kind, Kind::kWait);
+  EXPECT_EQ(back.config.controller.script[2].duration_s, 1.5);
+  EXPECT_EQ(RunConfigToJson(back), text);
 }
 
 TEST(RunConfigIoTest, UnknownKeyNamesTheClosestKnownOne) {
