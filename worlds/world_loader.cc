@@ -1,10 +1,9 @@
 #include "worlds/world_loader.h"
 
-#include <filesystem>
-#include <fstream>
 #include <optional>
 #include <string>
 
+#include "core/bounded_read.h"
 #include "worlds/json_source.h"
 #include "worlds/true_map.h"
 #include "worlds/world_schema.h"
@@ -30,21 +29,17 @@ World ParseWorld(const std::string& json_text, const std::string& source_name) {
 }
 
 World LoadWorld(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw WorldError(path + ": expected a world file, got a directory");
+  // At most one byte more than a world may have: ParseWorld refuses the size.
+  BoundedRead file = ReadFileAtMost(path, kMaxJsonBytes);
+  switch (file.status) {
+    case BoundedRead::Status::kDirectory:
+      throw WorldError(path + ": expected a world file, got a directory");
+    case BoundedRead::Status::kCannotOpen: throw WorldError(path + ": cannot open the world file");
+    case BoundedRead::Status::kReadError: throw WorldError(path + ": cannot read the world file");
+    case BoundedRead::Status::kOk:
+    case BoundedRead::Status::kTooLarge: break;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw WorldError(path + ": cannot open the world file");
-  // Read at most one byte more than a world may have: /dev/zero or a FIFO must not fill
-  // the memory before the size check.
-  std::string text;
-  char chunk[1 << 16];
-  while (text.size() <= kMaxJsonBytes && in.read(chunk, sizeof chunk).gcount() > 0) {
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
-  }
-  if (in.bad()) throw WorldError(path + ": cannot read the world file");
-  return ParseWorld(text, path);
+  return ParseWorld(file.text, path);
 }
 
 }  // namespace irslam::worlds

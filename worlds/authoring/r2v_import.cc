@@ -4,7 +4,6 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -18,6 +17,7 @@
 #include <boost/geometry/geometries/linestring.hpp>
 
 #include "core/angle.h"
+#include "core/bounded_read.h"
 #include "worlds/true_map.h"
 #include "worlds/world_limits.h"
 #include "worlds/world_loader.h"
@@ -1065,17 +1065,17 @@ World ImportR2vPlan(const R2vPlan& plan, const R2vImportOptions& options,
 
 World ImportR2v(const std::string& plan_path, const R2vImportOptions& options,
                 R2vImportReport* report) {
-  std::ifstream in(plan_path, std::ios::binary);
-  if (!in) throw WorldError(plan_path + ": cannot open the plan file");
-  std::string text;
-  char chunk[1 << 16];
-  while (text.size() <= kMaxPlanBytes && in.read(chunk, sizeof chunk).gcount() > 0) {
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  BoundedRead file = ReadFileAtMost(plan_path, kMaxPlanBytes);
+  switch (file.status) {
+    case BoundedRead::Status::kDirectory:
+      throw WorldError(plan_path + ": expected a plan file, got a directory");
+    case BoundedRead::Status::kCannotOpen: throw WorldError(plan_path + ": cannot open the plan file");
+    case BoundedRead::Status::kReadError: throw WorldError(plan_path + ": cannot read the plan file");
+    case BoundedRead::Status::kTooLarge:
+      throw WorldError(plan_path + ": expected a plan file of at most 4 MiB");
+    case BoundedRead::Status::kOk: break;
   }
-  if (text.size() > kMaxPlanBytes) {
-    throw WorldError(plan_path + ": expected a plan file of at most 4 MiB");
-  }
-  R2vPlan plan = ParseR2vPlan(text, plan_path);
+  R2vPlan plan = ParseR2vPlan(file.text, plan_path);
   R2vImportOptions named = options;
   if (named.name.empty()) named.name = R2vWorldName(plan_path);
   return ImportR2vPlan(plan, named, report);
