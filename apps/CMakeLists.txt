@@ -24,6 +24,7 @@ add_library(irslam_app
   cli_hints.cc
   version.cc
   run_config_io.cc
+  script_json.cc
 )
 add_library(irslam::app ALIAS irslam_app)
 target_link_libraries(irslam_app

@@ -21,6 +21,8 @@
 #include "apps/output_guard.h"
 #include "apps/progress_bar.h"
 #include "apps/run_metrics.h"
+#include "apps/script_json.h"
+#include "core/bounded_read.h"
 #include "apps/run_outputs.h"
 #include "apps/scene_builder.h"
 #include "apps/tum_trajectory.h"
@@ -40,75 +42,34 @@
 namespace irslam::app {
 namespace {
 
-// A script of at most this many segments and bytes (a hand-written script has tens).
-constexpr std::size_t kMaxScriptSegments = 100000;
+// A script file of at most 4 MiB (kMaxScriptSegments segments of 40 bytes).
 constexpr std::size_t kMaxScriptBytes = 4u << 20;
 
-// Reads a script: a JSON list of segments, each one of {"drive_m": d}, {"turn_deg": a},
-// {"wait_s": t}, with |d| ≤ 1000 m, |a| ≤ 3600° (ten turns) and t in [0, 86400] s.
+// Reads a script file: the JSON list of segments config.json's controller.script holds.
 std::vector<engine::ScriptSegment> LoadScript(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UsageError(path + ": cannot open script file");
-  std::string text;
-  char chunk[1 << 16];
-  while (text.size() <= kMaxScriptBytes && in.read(chunk, sizeof chunk).gcount() > 0) {
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  const BoundedRead file = ReadFileAtMost(path, kMaxScriptBytes);
+  switch (file.status) {
+    case BoundedRead::Status::kDirectory: throw UsageError(path + ": expected a script file, got a directory");
+    case BoundedRead::Status::kCannotOpen: throw UsageError(path + ": cannot open script file");
+    case BoundedRead::Status::kReadError: throw UsageError(path + ": cannot read script file");
+    case BoundedRead::Status::kTooLarge: throw UsageError(path + ": expected a script of at most 4 MiB");
+    case BoundedRead::Status::kOk: break;
   }
-  if (text.size() > kMaxScriptBytes) {
-    throw UsageError(path + ": expected a script of at most 4 MiB");
-  }
-  nlohmann::json j;
+  nlohmann::ordered_json j;
   try {
-    j = nlohmann::json::parse(text);
+    j = nlohmann::ordered_json::parse(file.text);
   } catch (const nlohmann::json::parse_error& e) {
     throw UsageError(path + ": not valid JSON: " + e.what());
   }
-  if (!j.is_array() || j.empty()) {
-    throw UsageError(path + ": expected a non-empty list of segments like {\"drive_m\": 1.0}");
-  }
-  if (j.size() > kMaxScriptSegments) {
-    throw UsageError(path + ": expected at most " + std::to_string(kMaxScriptSegments) +
-                     " segments, got " + std::to_string(j.size()));
-  }
-  std::vector<engine::ScriptSegment> script;
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    const nlohmann::json& s = j[i];
-    const std::string where = path + ": /" + std::to_string(i);
-    if (!s.is_object() || s.size() != 1) {
-      throw UsageError(where + ": expected one of {\"drive_m\": d}, {\"turn_deg\": a}, {\"wait_s\": t}");
+  try {
+    std::vector<engine::ScriptSegment> script = ScriptFromJson(j);
+    if (script.empty()) {
+      throw ScriptValueError{"", "a non-empty list of segments like {\"drive_m\": 1.0}", "[]"};
     }
-    // The one member, copied: items() is a temporary proxy whose iterators must not outlive
-    // it (binding a reference into it read a dead stack object).
-    const auto member = s.begin();
-    const std::string key = member.key();
-    const nlohmann::json& value = member.value();
-    Bounds bounds;
-    engine::ScriptSegment seg;
-    if (key == "drive_m") {
-      bounds = {-1000.0, 1000.0, "a distance in metres"};
-      seg.kind = engine::ScriptSegment::Kind::kDrive;
-    } else if (key == "turn_deg") {
-      bounds = {-3600.0, 3600.0, "a turn in degrees"};
-      seg.kind = engine::ScriptSegment::Kind::kTurn;
-    } else if (key == "wait_s") {
-      bounds = {0.0, 86400.0, "a wait in seconds"};
-      seg.kind = engine::ScriptSegment::Kind::kWait;
-    } else {
-      throw UsageError(where + ": unknown segment \"" + key.substr(0, 40) +
-                       "\"; expected drive_m, turn_deg or wait_s");
-    }
-    if (!value.is_number()) {
-      throw UsageError(where + "/" + key + ": expected " + bounds.what + " in " +
-                       RangeText(bounds) + ", got " + value.dump().substr(0, 40));
-    }
-    const double v = value.get<double>();
-    if (const auto error = CheckNumber(v, bounds)) throw UsageError(where + "/" + key + ": " + *error);
-    seg.distance_m = seg.kind == engine::ScriptSegment::Kind::kDrive ? v : 0.0;
-    seg.angle_rad = seg.kind == engine::ScriptSegment::Kind::kTurn ? DegToRad(v) : 0.0;
-    seg.duration_s = seg.kind == engine::ScriptSegment::Kind::kWait ? v : 0.0;
-    script.push_back(seg);
+    return script;
+  } catch (const ScriptValueError& e) {
+    throw UsageError(path + ": " + (e.at.empty() ? "" : e.at + ": ") + "expected " + e.expected + ", got " + e.got);
   }
-  return script;
 }
 
 // Index of the sensor whose heading is nearest ψ (as the wall follower picks them).

@@ -10,8 +10,10 @@
 #include "apps/cli_hints.h"
 #include "apps/file_hash.h"
 #include "apps/output_guard.h"
+#include "apps/script_json.h"
 #include "apps/version.h"
 #include "core/angle.h"
+#include "core/bounded_read.h"
 
 namespace irslam::app {
 namespace {
@@ -20,9 +22,12 @@ using nlohmann::ordered_json;
 constexpr const char* kFormat = "irslam-run-config 1";
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A value that does not fit its key: the text after "expected".
+// A value that does not fit its key: the text after "expected"; for a value inside the key's
+// (a segment of controller.script), where below the key it is and what is there.
 struct BadValue {
   std::string expected;
+  std::string at{};
+  std::string got{};
 };
 
 std::string Human(double v) {
@@ -91,49 +96,6 @@ Field Choice(std::string key, std::vector<std::string> names, Get get, Set set) 
           }};
 }
 
-ordered_json ScriptJson(const std::vector<engine::ScriptSegment>& script) {
-  ordered_json j = ordered_json::array();
-  for (const engine::ScriptSegment& s : script) {
-    switch (s.kind) {
-      case engine::ScriptSegment::Kind::kDrive: j.push_back({{"drive_m", s.distance_m}}); break;
-      case engine::ScriptSegment::Kind::kTurn: j.push_back({{"turn_deg", RadToDeg(s.angle_rad)}}); break;
-      case engine::ScriptSegment::Kind::kWait: j.push_back({{"wait_s", s.duration_s}}); break;
-    }
-  }
-  return j;
-}
-
-std::vector<engine::ScriptSegment> ScriptFromJson(const ordered_json& j) {
-  const BadValue bad{"a list of segments, each {\"drive_m\": d}, {\"turn_deg\": a} or {\"wait_s\": t} (finite numbers, t >= 0)"};
-  if (!j.is_array()) throw bad;
-  std::vector<engine::ScriptSegment> script;
-  for (const ordered_json& s : j) {
-    if (!s.is_object() || s.size() != 1) throw bad;
-    // The one member through the object's own iterator: `*s.items().begin()` would bind to
-    // an iteration proxy that dies with the statement (found by fuzz/run_config_fuzz, ASan:
-    // stack-use-after-scope).
-    const std::string key = s.begin().key();
-    const ordered_json& value = s.begin().value();
-    if (!value.is_number() || !std::isfinite(value.get<double>())) throw bad;
-    engine::ScriptSegment seg;
-    const double v = value.get<double>();
-    if (key == "drive_m") {
-      seg.kind = engine::ScriptSegment::Kind::kDrive;
-      seg.distance_m = v;
-    } else if (key == "turn_deg") {
-      seg.kind = engine::ScriptSegment::Kind::kTurn;
-      seg.angle_rad = DegToRad(v);
-    } else if (key == "wait_s" && v >= 0) {
-      seg.kind = engine::ScriptSegment::Kind::kWait;
-      seg.duration_s = v;
-    } else {
-      throw bad;
-    }
-    script.push_back(seg);
-  }
-  return script;
-}
-
 // The calibrated noise a configuration without given noise uses (apps/run_loop.h).
 slam::OdometryNoise CalibratedNoise(const RunConfig& c) {
   return c.estimate_wheels ? kCalibratedWhiteOdometryNoise : kCalibratedOdometryNoise;
@@ -166,8 +128,14 @@ const std::vector<Field>& Schema() {
                        "the vacuum's edge-cleaning distance in metres"));
     f.push_back(Number("controller.speed_m_s", [](RunConfig& c) -> double& { return c.controller.speed_m_s; },
                        0.02, 0.3, "cruise speed in m/s"));
-    f.push_back({"controller.script", [](const RunConfig& c) { return ScriptJson(c.controller.script); },
-                 [](RunConfig& c, const ordered_json& v) { c.controller.script = ScriptFromJson(v); }});
+    f.push_back({"controller.script", [](const RunConfig& c) { return ScriptToJson(c.controller.script); },
+                 [](RunConfig& c, const ordered_json& v) {
+                   try {
+                     c.controller.script = ScriptFromJson(v);
+                   } catch (const ScriptValueError& e) {
+                     throw BadValue{e.expected, e.at, e.got};
+                   }
+                 }});
     f.push_back(Choice("estimator.kind", {"none", "ekf", "fej"},
                        [](const RunConfig& c) { return Name(c.estimator); },
                        [](RunConfig& c, const std::string& n) { c.estimator = ParseEstimatorKind(n); }));
@@ -494,21 +462,24 @@ RunConfigFile RunConfigFromJson(const std::string& text, const std::string& wher
     try {
       f.set(file.config, *v);
     } catch (const BadValue& bad) {
-      throw UsageError(where + ": " + Pointer(f.key) + ": expected " + bad.expected + ", got " + Describe(*v));
+      throw UsageError(where + ": " + Pointer(f.key) + bad.at + ": expected " + bad.expected + ", got " +
+                       (bad.got.empty() ? Describe(*v) : bad.got));
     }
   }
   return file;
 }
 
 RunConfigFile ReadRunConfigFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UsageError(path + ": cannot open");
-  std::string text;
-  char chunk[1 << 16];
-  while (text.size() <= kMaxConfigBytes && in.read(chunk, sizeof chunk).gcount() > 0) {
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  // At most one byte more than a config may have: ParseConfigText refuses the size.
+  const BoundedRead file = ReadFileAtMost(path, kMaxConfigBytes);
+  switch (file.status) {
+    case BoundedRead::Status::kDirectory: throw UsageError(path + ": expected a config.json, got a directory");
+    case BoundedRead::Status::kCannotOpen: throw UsageError(path + ": cannot open");
+    case BoundedRead::Status::kReadError: throw UsageError(path + ": cannot read");
+    case BoundedRead::Status::kOk:
+    case BoundedRead::Status::kTooLarge: break;
   }
-  return RunConfigFromJson(text, path);
+  return RunConfigFromJson(file.text, path);
 }
 
 std::string RunConfigText(const RunConfig& config, const std::string& world_path,
@@ -546,7 +517,8 @@ void ApplySetting(RunConfig& config, std::string_view setting) {
     try {
       f.set(config, v);
     } catch (const BadValue& bad) {
-      throw UsageError("--set " + s + ": expected " + bad.expected + ", got " + text);
+      throw UsageError("--set " + s + (bad.at.empty() ? "" : ": at " + bad.at) + ": expected " + bad.expected +
+                       ", got " + (bad.got.empty() ? text : bad.got));
     }
     return;
   }

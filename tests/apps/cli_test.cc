@@ -236,7 +236,7 @@ std::vector<HostileCase> HostileCases() {
       {"script_unknown_segment",
        run + "--duration 1 --controller script --script " +
            WriteTemp("script_fly.json", R"([{"drive_m": 1}, {"fly_m": 2}])"),
-       2, "/1: unknown segment \"fly_m\"; expected drive_m, turn_deg or wait_s"},
+       2, "/1: expected one of {\"drive_m\": d}, {\"turn_deg\": a}, {\"wait_s\": t}, got an unknown segment \"fly_m\""},
       {"generate_to_full_device", "generate --rooms 2 -o /dev/full", 1,
        "/dev/full: write failed: No space left on device"},
       {"import_to_full_device", "import-r2v " + kPlan + " --px-per-m 48.7 -o /dev/full", 1,

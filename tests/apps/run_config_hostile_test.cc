@@ -81,5 +81,43 @@ TEST(RunConfigHostileTest, OversizedTextIsRefusedBeforeParsing) {
   EXPECT_EQ(ConfigReadMessage(huge).rfind("c.json: expected a config.json of at most 8 MiB", 0), 0u) << ConfigReadMessage(huge);
 }
 
+// controller.script is read by the reader of script files (apps/script_json.h): the same
+// ranges, the place of the segment below the key.
+TEST(RunConfigHostileTest, ScriptSegmentsAreRangeCheckedAsInAScriptFile) {
+  auto with_script = [](const std::string& script) {
+    return ConfigReadMessage(Replaced(Valid(), "\"script\": []", "\"script\": " + script));
+  };
+  EXPECT_EQ(with_script("[{\"drive_m\": 1}, {\"turn_deg\": 90}, {\"wait_s\": 2}]"), "(no error)");
+  EXPECT_EQ(with_script("[{\"drive_m\": 1e9}]"),
+            "c.json: /controller/script/0/drive_m: expected a distance in metres in [-1000, 1000], got 1e+09");
+  EXPECT_EQ(with_script("[{\"drive_m\": 1}, {\"wait_s\": -1}]"),
+            "c.json: /controller/script/1/wait_s: expected a wait in seconds in [0, 86400], got -1");
+  EXPECT_EQ(with_script("[{\"turn_deg\": \"left\"}]"),
+            "c.json: /controller/script/0/turn_deg: expected a turn in degrees in [-3600, 3600], got \"left\"");
+  EXPECT_EQ(with_script("[{\"fly_m\": 1}]"),
+            "c.json: /controller/script/0: expected one of {\"drive_m\": d}, {\"turn_deg\": a}, "
+            "{\"wait_s\": t}, got an unknown segment \"fly_m\"");
+  EXPECT_EQ(with_script("{\"drive_m\": 1}"),
+            "c.json: /controller/script: expected a list of segments, each one of {\"drive_m\": d}, "
+            "{\"turn_deg\": a}, {\"wait_s\": t}, got an object of 1 key");
+  std::string many = "[{\"wait_s\": 0}";
+  for (int k = 1; k <= 100000; ++k) many += ",{\"wait_s\": 0}";
+  EXPECT_EQ(with_script(many + "]"), "c.json: /controller/script: expected at most 100000 segments, got 100001");
+}
+
+TEST(RunConfigHostileTest, ScriptSetOnTheCommandLineIsRangeChecked) {
+  RunConfig config;
+  try {
+    ApplySetting(config, R"(controller.script=[{"drive_m": 1}, {"drive_m": -2000}])");
+    ADD_FAILURE() << "a 2 km drive was accepted";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), R"(--set controller.script=[{"drive_m": 1}, {"drive_m": -2000}]: at /1/drive_m: )"
+                           "expected a distance in metres in [-1000, 1000], got -2000");
+  }
+  ApplySetting(config, R"(controller.script=[{"turn_deg": 90}])");
+  ASSERT_EQ(config.controller.script.size(), 1u);
+  EXPECT_NEAR(config.controller.script[0].angle_rad, 1.5707963267948966, 1e-15);
+}
+
 }  // namespace
 }  // namespace irslam::app
