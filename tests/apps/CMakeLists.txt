@@ -25,7 +25,5 @@ target_compile_definitions(apps_sensor_layout_target_test PRIVATE IRSLAM_LAYOUT_
 # Long-run health (issue 13): streamed steps, covariance at every step, memory over duration.
 irslam_test(NAME apps_long_run_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/long_run_test.cc
-  LIBS irslam::app)
-target_include_directories(apps_long_run_test PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(apps_long_run_test PRIVATE IRSLAM_EXE="$<TARGET_FILE:irslam>")
-add_dependencies(apps_long_run_test irslam)
+  LIBS irslam::app
+  RUNS_IRSLAM)

@@ -6,6 +6,5 @@ irslam_test(NAME apps_loop_test
   LIBS irslam::app)
 irslam_test(NAME apps_cli_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/cli_test.cc
-  LIBS irslam::app)
-target_compile_definitions(apps_cli_test PRIVATE IRSLAM_EXE="$<TARGET_FILE:irslam>")
-add_dependencies(apps_cli_test irslam)
+  LIBS irslam::app
+  RUNS_IRSLAM)

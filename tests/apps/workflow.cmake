@@ -8,10 +8,8 @@ irslam_test(NAME apps_workflow_test
           ${CMAKE_CURRENT_LIST_DIR}/reproducibility_test.cc
           ${CMAKE_CURRENT_LIST_DIR}/run_config_io_test.cc
           ${CMAKE_CURRENT_LIST_DIR}/run_config_hostile_test.cc
-  LIBS irslam::app)
-target_include_directories(apps_workflow_test PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(apps_workflow_test PRIVATE IRSLAM_EXE="$<TARGET_FILE:irslam>")
-add_dependencies(apps_workflow_test irslam)
+  LIBS irslam::app
+  RUNS_IRSLAM)
 
 # The library as a package (cmake/IrslamInstall.cmake): an out-of-tree example builds against
 # `cmake --install` output and runs.
