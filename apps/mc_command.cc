@@ -139,8 +139,18 @@ int McCommand(const McOptions& o) {
     std::map<std::uint64_t, McRow> by_seed;
     std::mutex mutex;
     ProgressBar bar("mc " + estimator, !o.run.quiet && ProgressBar::StderrIsTerminal());
-    RunSeeds(world, config, shard.seeds, o.threads, [&](const RunConfig& c, const RunResult& result) {
-      const RunMetrics metrics = ComputeMetrics(world, true_map, c, result);
+    SweepSinks sinks;
+    // Each run's own files need all its steps; the sweep's sums take them as they come.
+    sinks.storage = o.keep_runs ? StepStorage::kKeep : StepStorage::kStream;
+    sinks.steps = [&](const RunConfig& c, std::size_t first, const std::vector<StepRecord>& batch) {
+      std::lock_guard<std::mutex> lock(mutex);
+      part.series.AddSteps(first, batch);  // exact sums: the order steps of runs come in does not matter
+      if (c.seed != shard.sweep.first_seed) return;
+      if (!part.first_run) part.first_run = RunErrorSeries{c.seed, {}};
+      for (const StepRecord& s : batch) part.first_run->steps.push_back(ErrorStep(s));
+    };
+    sinks.run = [&](const RunConfig& c, const RunResult& result, const StepMetrics& steps) {
+      const RunMetrics metrics = ComputeMetrics(world, true_map, c, result, steps);
       if (o.keep_runs) {
         const fs::path run_dir = dir / "runs" / estimator / ("seed_" + std::to_string(c.seed));
         fs::create_directories(run_dir);
@@ -153,11 +163,10 @@ int McCommand(const McOptions& o) {
       }
       McRow row = MakeRow(estimator, metrics);
       std::lock_guard<std::mutex> lock(mutex);
-      part.series.AddRun(result.steps);  // exact sums: the order runs finish in does not matter
-      if (c.seed == shard.sweep.first_seed) part.first_run = ErrorSeries(c.seed, result.steps);
       by_seed[c.seed] = std::move(row);
       shard.timing.simulated_s += metrics.duration_s;
-    }, [&bar](double f) { bar.Update(f); });
+    };
+    RunSeeds(world, config, shard.seeds, o.threads, sinks, [&bar](double f) { bar.Update(f); });
     bar.Finish();
     for (auto& [seed, row] : by_seed) shard.rows.push_back(std::move(row));
   }

@@ -105,19 +105,28 @@ RunErrorSeries ErrorSeries(std::uint64_t seed, const std::vector<StepRecord>& st
   RunErrorSeries out;
   out.seed = seed;
   out.steps.reserve(steps.size());
-  for (const StepRecord& s : steps) {
-    out.steps.push_back({s.estimate.x - s.truth.x, s.estimate.y - s.truth.y,
-                         WrapAngle(s.estimate.theta_rad - s.truth.theta_rad),
-                         std::sqrt(std::max(0.0, s.estimate_cov[0])),
-                         std::sqrt(std::max(0.0, s.estimate_cov[3])),
-                         std::sqrt(std::max(0.0, s.estimate_cov[5]))});
-  }
+  for (const StepRecord& s : steps) out.steps.push_back(ErrorStep(s));
   return out;
 }
 
-void McSeries::AddRun(const std::vector<StepRecord>& steps) {
-  for (std::size_t k = 0; k < steps.size(); ++k) {
-    const StepRecord& s = steps[k];
+RunErrorSeries::Step ErrorStep(const StepRecord& s) {
+  return {s.estimate.x - s.truth.x, s.estimate.y - s.truth.y,
+          WrapAngle(s.estimate.theta_rad - s.truth.theta_rad),
+          std::sqrt(std::max(0.0, s.estimate_cov[0])),
+          std::sqrt(std::max(0.0, s.estimate_cov[3])),
+          std::sqrt(std::max(0.0, s.estimate_cov[5]))};
+}
+
+void McSeries::AddRun(const std::vector<StepRecord>& steps) { AddSteps(0, steps); }
+
+void McSeries::AddSteps(std::size_t first, const std::vector<StepRecord>& steps) {
+  if (first > steps_.size()) {
+    throw std::logic_error("McSeries::AddSteps: step " + std::to_string(first) + " before step " +
+                           std::to_string(steps_.size()));
+  }
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const std::size_t k = first + i;
+    const StepRecord& s = steps[i];
     if (k == steps_.size()) {
       steps_.emplace_back().time_s = s.time_s;
     } else if (steps_[k].time_s != s.time_s) {

@@ -62,6 +62,8 @@ struct RunErrorSeries {
 };
 
 RunErrorSeries ErrorSeries(std::uint64_t seed, const std::vector<StepRecord>& steps);
+// One step of it.
+RunErrorSeries::Step ErrorStep(const StepRecord& s);
 
 // One estimator's sums over a set of runs, step by step.
 class McSeries {
@@ -69,6 +71,9 @@ class McSeries {
   // Adds one run's estimated poses against truth. Throws std::runtime_error when its step
   // times disagree with the runs already added (runs of one sweep share the time grid).
   void AddRun(const std::vector<StepRecord>& steps);
+  // The same for a run's steps first, first + 1, … as they come (a run that streams its
+  // steps): the run's earlier steps must have been added.
+  void AddSteps(std::size_t first, const std::vector<StepRecord>& steps);
   // Adds the sums of another set of runs (a shard). Same time-grid check.
   void Add(const McSeries& other);
   const std::vector<McStepSums>& steps() const { return steps_; }

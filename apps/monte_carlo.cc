@@ -10,7 +10,7 @@
 namespace irslam::app {
 
 void RunSeeds(const worlds::World& world, const RunConfig& config,
-              const std::vector<std::uint64_t>& seeds, int threads, const RunSink& sink,
+              const std::vector<std::uint64_t>& seeds, int threads, const SweepSinks& sinks,
               const std::function<void(double)>& progress) {
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int runs = static_cast<int>(seeds.size());
@@ -24,8 +24,22 @@ void RunSeeds(const worlds::World& world, const RunConfig& config,
       try {
         RunConfig c = config;
         c.seed = seeds[static_cast<std::size_t>(i)];
-        const RunResult result = Run(world, c);
-        if (sink) sink(c, result);
+        StepMetrics metrics(world);
+        std::vector<StepRecord> batch;
+        std::size_t first = 0;
+        auto flush = [&] {
+          if (sinks.steps && !batch.empty()) sinks.steps(c, first, batch);
+          first += batch.size();
+          batch.clear();
+        };
+        const RunResult result = Run(world, c, [&](const StepView& view) {
+          metrics.Add(view.step);
+          if (!sinks.steps) return;
+          batch.push_back(view.step);
+          if (batch.size() == kStepBatch) flush();
+        }, {}, {}, sinks.storage);
+        flush();
+        if (sinks.run) sinks.run(c, result, metrics);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!failure) failure = std::current_exception();
@@ -58,12 +72,17 @@ MonteCarloResult RunMonteCarlo(const worlds::World& world, const worlds::TrueMap
   for (int i = 0; i < runs; ++i) seeds.push_back(config.seed + static_cast<std::uint64_t>(i));
   McSeries series;
   std::mutex mutex;
-  RunSeeds(world, config, seeds, threads, [&](const RunConfig& c, const RunResult& result) {
-    RunMetrics metrics = ComputeMetrics(world, true_map, c, result);
+  SweepSinks sinks;
+  sinks.steps = [&](const RunConfig&, std::size_t first, const std::vector<StepRecord>& batch) {
     std::lock_guard<std::mutex> lock(mutex);
-    series.AddRun(result.steps);  // exact sums: the order runs finish in does not matter
+    series.AddSteps(first, batch);  // exact sums: the order steps of runs come in does not matter
+  };
+  sinks.run = [&](const RunConfig& c, const RunResult& result, const StepMetrics& steps) {
+    RunMetrics metrics = ComputeMetrics(world, true_map, c, result, steps);
+    std::lock_guard<std::mutex> lock(mutex);
     out.metrics[static_cast<std::size_t>(c.seed - config.seed)] = std::move(metrics);
-  }, progress);
+  };
+  RunSeeds(world, config, seeds, threads, sinks, progress);
 
   const std::size_t skip = AneesSkipSteps(world);
   out.pose = SummariseAnees(series, NeesPart::kPose, runs, skip);

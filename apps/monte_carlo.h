@@ -15,15 +15,24 @@
 
 namespace irslam::app {
 
-// Gets each finished run, from the worker threads and possibly several at once: the sink
-// synchronises whatever it shares.
-using RunSink = std::function<void(const RunConfig& config, const RunResult& result)>;
+// What a sweep does with its runs, called from the worker threads and possibly several at
+// once: the sinks synchronise whatever they share.
+struct SweepSinks {
+  // Each finished run, with the metrics' sums of its steps (ComputeMetrics).
+  std::function<void(const RunConfig& config, const RunResult& result, const StepMetrics& steps)> run;
+  // A run's steps while it runs, in order, kStepBatch at a time: steps first, first + 1, …
+  std::function<void(const RunConfig& config, std::size_t first, const std::vector<StepRecord>& batch)> steps;
+  // kStream: a run keeps none of its steps (memory does not grow with the duration);
+  // kKeep: result.steps holds them all too (to write each run's trajectory).
+  StepStorage storage{StepStorage::kStream};
+};
+inline constexpr std::size_t kStepBatch = 4096;
 
 // Runs `config` once for each seed of `seeds` (config.seed is replaced) with `threads`
 // workers (0 = all cores). `progress` is called with the completed fraction (serialised). The
-// first exception a run or the sink throws is rethrown here once the workers have stopped.
+// first exception a run or a sink throws is rethrown here once the workers have stopped.
 void RunSeeds(const worlds::World& world, const RunConfig& config,
-              const std::vector<std::uint64_t>& seeds, int threads, const RunSink& sink,
+              const std::vector<std::uint64_t>& seeds, int threads, const SweepSinks& sinks,
               const std::function<void(double)>& progress = {});
 
 struct MonteCarloResult {

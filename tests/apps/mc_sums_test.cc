@@ -128,6 +128,29 @@ TEST(McSeriesTest, ShardSumsAddUpToTheWholeAndSurviveTheirText) {
   EXPECT_EQ(SeriesToCsv(merged), SeriesToCsv(whole));
 }
 
+// Runs that stream their steps (irslam mc on threads) add them in batches, interleaved with
+// other runs' batches: the sums are those of whole runs added one after another.
+TEST(McSeriesTest, InterleavedBatchesOfStreamedRunsSumToTheWholeRuns) {
+  std::vector<std::vector<StepRecord>> runs(3);
+  for (int r = 0; r < 3; ++r) {
+    for (int k = 0; k < 7; ++k) runs[r].push_back(Step(0.01 * (k + 1), 0.3 * r - 0.1 * k, 0.2 * k, 0.5 - r));
+  }
+  McSeries whole, streamed;
+  for (const auto& run : runs) whole.AddRun(run);
+  auto batch = [&](int r, std::size_t first, std::size_t n) {
+    streamed.AddSteps(first, std::vector<StepRecord>(runs[r].begin() + first, runs[r].begin() + first + n));
+  };
+  batch(1, 0, 3);
+  batch(0, 0, 2);
+  batch(1, 3, 4);
+  batch(2, 0, 7);
+  batch(0, 2, 5);
+  EXPECT_EQ(streamed, whole);
+  // A batch whose earlier steps were never added is a fault of the caller.
+  McSeries gap;
+  EXPECT_THROW(gap.AddSteps(1, {Step(0.02, 0, 0, 0)}), std::logic_error);
+}
+
 TEST(McSeriesTest, RunsOnDifferentTimeGridsAreRefused) {
   McSeries series;
   series.AddRun({Step(0.01, 0, 0, 0)});
