@@ -352,17 +352,6 @@ std::string RunConfigToJson(const RunConfigFile& file) {
   return j.dump(2) + "\n";
 }
 
-// A value for a message: short values as written, long ones cut, containers by their size
-// (never a dump of all of a large or deep value).
-std::string Describe(const ordered_json& v) {
-  const std::string n = std::to_string(v.size());
-  if (v.is_object()) return "an object of " + n + (v.size() == 1 ? " key" : " keys");
-  if (v.is_array()) return "an array of " + n + (v.size() == 1 ? " value" : " values");
-  std::string text = v.dump();
-  if (text.size() > 40) text = text.substr(0, 37) + "...";
-  return text;
-}
-
 // Parses config.json text within kMaxConfigBytes and kMaxConfigDepth, each key once per
 // object. The parser itself keeps its stack on the heap; the limits keep every later walk of
 // the value (its keys, its messages) shallow and small.
@@ -427,7 +416,7 @@ RunConfigFile RunConfigFromJson(const std::string& text, const std::string& wher
   }
   RunConfigFile file;
   if (j.contains("version") && !j["version"].is_string()) {
-    throw UsageError(where + ": /version: expected a string (the irslam that wrote it), got " + Describe(j["version"]));
+    throw UsageError(where + ": /version: expected a string (the irslam that wrote it), got " + DescribeJson(j["version"]));
   }
   file.version = j.value("version", "");
   const ordered_json* world = Find(j, "world");
@@ -438,7 +427,7 @@ RunConfigFile RunConfigFromJson(const std::string& text, const std::string& wher
   file.world.path = (*world)["path"].get<std::string>();
   file.world.sha256 = (*world)["sha256"].get<std::string>();
   if (world->contains("name") && !(*world)["name"].is_string()) {
-    throw UsageError(where + ": /world/name: expected a string, got " + Describe((*world)["name"]));
+    throw UsageError(where + ": /world/name: expected a string, got " + DescribeJson((*world)["name"]));
   }
   file.world.name = world->value("name", "");
 
@@ -463,7 +452,7 @@ RunConfigFile RunConfigFromJson(const std::string& text, const std::string& wher
       f.set(file.config, *v);
     } catch (const BadValue& bad) {
       throw UsageError(where + ": " + Pointer(f.key) + bad.at + ": expected " + bad.expected + ", got " +
-                       (bad.got.empty() ? Describe(*v) : bad.got));
+                       (bad.got.empty() ? DescribeJson(*v) : bad.got));
     }
   }
   return file;

@@ -10,20 +10,20 @@ using Kind = engine::ScriptSegment::Kind;
 
 constexpr const char* kSegmentForms = "one of {\"drive_m\": d}, {\"turn_deg\": a}, {\"wait_s\": t}";
 
-// A value for a message: short values as written, containers by their size.
-std::string Short(const ordered_json& v) {
-  if (v.is_object()) return "an object of " + std::to_string(v.size()) + (v.size() == 1 ? " key" : " keys");
-  if (v.is_array()) return "an array of " + std::to_string(v.size()) + (v.size() == 1 ? " value" : " values");
+}  // namespace
+
+std::string DescribeJson(const ordered_json& v) {
+  const std::string n = std::to_string(v.size());
+  if (v.is_object()) return "an object of " + n + (v.size() == 1 ? " key" : " keys");
+  if (v.is_array()) return "an array of " + n + (v.size() == 1 ? " value" : " values");
   std::string text = v.dump();
   if (text.size() > 40) text = text.substr(0, 37) + "...";
   return text;
 }
 
-}  // namespace
-
 std::vector<engine::ScriptSegment> ScriptFromJson(const ordered_json& list) {
   if (!list.is_array()) {
-    throw ScriptValueError{"", "a list of segments, each " + std::string(kSegmentForms), Short(list)};
+    throw ScriptValueError{"", "a list of segments, each " + std::string(kSegmentForms), DescribeJson(list)};
   }
   if (list.size() > kMaxScriptSegments) {
     throw ScriptValueError{"", "at most " + std::to_string(kMaxScriptSegments) + " segments",
@@ -34,7 +34,7 @@ std::vector<engine::ScriptSegment> ScriptFromJson(const ordered_json& list) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const ordered_json& s = list[i];
     const std::string at = "/" + std::to_string(i);
-    if (!s.is_object() || s.size() != 1) throw ScriptValueError{at, kSegmentForms, Short(s)};
+    if (!s.is_object() || s.size() != 1) throw ScriptValueError{at, kSegmentForms, DescribeJson(s)};
     // The one member through the object's own iterator: `*s.items().begin()` would bind to
     // an iteration proxy that dies with the statement (found by fuzz/run_config_fuzz, ASan:
     // stack-use-after-scope).
@@ -56,7 +56,7 @@ std::vector<engine::ScriptSegment> ScriptFromJson(const ordered_json& list) {
     }
     const std::string value_at = at + "/" + key;
     const std::string expected = std::string(bounds.what) + " in " + RangeText(bounds);
-    if (!value.is_number()) throw ScriptValueError{value_at, expected, Short(value)};
+    if (!value.is_number()) throw ScriptValueError{value_at, expected, DescribeJson(value)};
     const double v = value.get<double>();
     if (CheckNumber(v, bounds)) throw ScriptValueError{value_at, expected, HumanNumber(v)};
     switch (seg.kind) {

@@ -29,6 +29,10 @@ struct ScriptValueError {
   std::string got;
 };
 
+// A JSON value for a message: short values as written, long ones cut, containers by their
+// size (never a dump of all of a large or deep value). For config.json's messages too.
+std::string DescribeJson(const nlohmann::ordered_json& v);
+
 // Throws ScriptValueError. An empty list is a script of no segments (config.json of a run
 // with another controller holds one).
 std::vector<engine::ScriptSegment> ScriptFromJson(const nlohmann::ordered_json& list);
