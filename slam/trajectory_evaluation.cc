@@ -17,9 +17,18 @@ bool IsPositiveDefinite(const Eigen::Matrix3d& P) {
   if (!(d.array() > 0.0).all()) return false;
   const Eigen::Vector3d s = d.cwiseSqrt().cwiseInverse();
   const Eigen::Matrix3d C = s.asDiagonal() * P * s.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (C + C.transpose()),
-                                                           Eigen::EigenvaluesOnly);
-  return eig.info() == Eigen::Success && eig.eigenvalues()(0) > 1e-9;
+  const Eigen::Matrix3d S = 0.5 * (C + C.transpose());
+  constexpr double kMinEigenvalue = 1e-9;
+  // The common case without the iterative solver (which was a sixth of an mc sweep's time).
+  // When the leading minors of A = S − τI are all above 1e-6 — far above their rounding,
+  // about 1e-15 — A is positive definite (Sylvester); then S's eigenvalues are positive and
+  // sum to its trace, 3, so λ_min(S) − τ ≥ det A / 3² > 1e-7, far beyond the solver's error:
+  // the solver would say the same, and the answer never depends on the path.
+  const Eigen::Matrix3d A = S - kMinEigenvalue * Eigen::Matrix3d::Identity();
+  const double minor2 = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+  if (A(0, 0) > 0.0 && minor2 > 1e-6 && A.determinant() > 1e-6) return true;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(S, Eigen::EigenvaluesOnly);
+  return eig.info() == Eigen::Success && eig.eigenvalues()(0) > kMinEigenvalue;
 }
 
 PoseNees ComputePoseNees(const Pose2& truth, const Pose2& estimate, const Eigen::Matrix3d& P) {

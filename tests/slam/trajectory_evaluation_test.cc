@@ -2,8 +2,11 @@
 #include "slam/trajectory_evaluation.h"
 
 #include <cmath>
+#include <cstdint>
 
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 
 #include "core/angle.h"
 
@@ -45,6 +48,45 @@ TEST(TrajectoryEvaluationTest, NeesIsTheMahalanobisDistanceWithWrappedHeading) {
   EXPECT_NEAR(nees.position, 2.0, 1e-9);
   EXPECT_NEAR(nees.heading, 1.0, 1e-9);
   EXPECT_FALSE(ComputePoseNees(truth, estimate, Eigen::Matrix3d::Zero()).valid);
+}
+
+// IsPositiveDefinite decides "smallest eigenvalue of the correlation matrix above 1e-9"; it
+// skips the eigenvalue solver where the answer is certain. Against the solver itself, on
+// covariances built with a known smallest correlation eigenvalue from 1e-13 to 1, both
+// sides of the threshold, over every scale and orientation: the same answer every time.
+TEST(TrajectoryEvaluationTest, PositiveDefinitenessAgreesWithTheEigenvaluesAtTheThreshold) {
+  auto by_solver = [](const Eigen::Matrix3d& P) {
+    const Eigen::Vector3d s = P.diagonal().cwiseSqrt().cwiseInverse();
+    const Eigen::Matrix3d C = s.asDiagonal() * P * s.asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (C + C.transpose()),
+                                                             Eigen::EigenvaluesOnly);
+    return eig.eigenvalues()(0) > 1e-9;
+  };
+  std::uint64_t state = 12345;
+  auto uniform = [&state] {  // SplitMix64 → [0, 1)
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  int positive = 0, negative = 0;
+  for (int n = 0; n < 20000; ++n) {
+    const Eigen::Quaterniond q = Eigen::Quaterniond(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5,
+                                                    uniform() - 0.5).normalized();
+    const double smallest = std::pow(10.0, -13.0 + 13.0 * uniform());
+    const Eigen::Vector3d lambda(smallest, 0.05 + 2.0 * uniform(), 0.05 + 2.0 * uniform());
+    const Eigen::Matrix3d C = q.toRotationMatrix() * lambda.asDiagonal() * q.toRotationMatrix().transpose();
+    // Any per-axis scale (metres and radians, tiny to large): the decision is scale-free.
+    const Eigen::Vector3d scale(std::pow(10.0, -6.0 + 6.0 * uniform()), std::pow(10.0, -6.0 + 6.0 * uniform()),
+                                std::pow(10.0, -4.0 + 4.0 * uniform()));
+    const Eigen::Matrix3d P = scale.asDiagonal() * C * scale.asDiagonal();
+    const bool expected = by_solver(P);
+    ASSERT_EQ(IsPositiveDefinite(P), expected) << "case " << n << ", smallest eigenvalue " << smallest;
+    (expected ? positive : negative) += 1;
+  }
+  // Both answers occur often: the threshold was crossed, not avoided.
+  EXPECT_GT(positive, 5000);
+  EXPECT_GT(negative, 5000);
 }
 
 // The first step's covariance (one interval of encoder noise) is rank 2 and 10⁻⁴⁴ m² in
