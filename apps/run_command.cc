@@ -60,6 +60,8 @@ std::vector<engine::ScriptSegment> LoadScript(const std::string& path) {
     j = nlohmann::ordered_json::parse(file.text);
   } catch (const nlohmann::json::parse_error& e) {
     throw UsageError(path + ": not valid JSON: " + e.what());
+  } catch (const nlohmann::json::out_of_range& e) {
+    throw UsageError(path + ": " + NumberOverflowMessage(e));
   }
   try {
     std::vector<engine::ScriptSegment> script = ScriptFromJson(j);

@@ -405,6 +405,16 @@ ordered_json ParseConfigText(const std::string& text, const std::string& where) 
     return ordered_json::parse(text, limits);
   } catch (const nlohmann::json::parse_error& e) {
     throw UsageError(where + ": not valid JSON: " + e.what());
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond a double's range, found by the lexer before the value's event: the
+    // innermost container is where it stands (its latest key, or the next index).
+    std::string at;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const Frame& f = frames[i];
+      const bool inner = i + 1 == frames.size();
+      at += "/" + (f.object ? f.key : std::to_string(inner ? f.index : f.index - 1));
+    }
+    throw UsageError(where + ": " + (at.empty() ? "" : at + ": ") + NumberOverflowMessage(e));
   }
 }
 
@@ -500,8 +510,10 @@ void ApplySetting(RunConfig& config, std::string_view setting) {
     ordered_json v;
     try {
       v = ordered_json::parse(text);
-    } catch (const nlohmann::json::parse_error&) {
-      v = text;  // a bare word: a name
+    } catch (const nlohmann::json::exception&) {
+      // A bare word (a name), or a number beyond a double's range: as text, which every
+      // numeric key refuses with what it expects.
+      v = text;
     }
     try {
       f.set(config, v);

@@ -21,6 +21,15 @@ std::string DescribeJson(const ordered_json& v) {
   return text;
 }
 
+std::string NumberOverflowMessage(const nlohmann::json::exception& e) {
+  // what(): "[json.exception.out_of_range.406] number overflow parsing '1e3081'"
+  const std::string what = e.what();
+  const std::size_t open = what.find('\''), close = what.rfind('\'');
+  std::string token = open != std::string::npos && close > open ? what.substr(open + 1, close - open - 1) : "";
+  if (token.size() > 40) token = token.substr(0, 37) + "...";
+  return "expected a finite number (within ±1.8e308), got " + (token.empty() ? std::string("a larger one") : token);
+}
+
 std::vector<engine::ScriptSegment> ScriptFromJson(const ordered_json& list) {
   if (!list.is_array()) {
     throw ScriptValueError{"", "a list of segments, each " + std::string(kSegmentForms), DescribeJson(list)};

@@ -33,6 +33,10 @@ struct ScriptValueError {
 // size (never a dump of all of a large or deep value). For config.json's messages too.
 std::string DescribeJson(const nlohmann::ordered_json& v);
 
+// "expected a finite number (within ±1.8e308), got 1e3081" for nlohmann's out_of_range.406,
+// which it throws for a number that overflows a double while parsing.
+std::string NumberOverflowMessage(const nlohmann::json::exception& e);
+
 // Throws ScriptValueError. An empty list is a script of no segments (config.json of a run
 // with another controller holds one).
 std::vector<engine::ScriptSegment> ScriptFromJson(const nlohmann::ordered_json& list);

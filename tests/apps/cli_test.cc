@@ -237,6 +237,13 @@ std::vector<HostileCase> HostileCases() {
        run + "--duration 1 --controller script --script " +
            WriteTemp("script_fly.json", R"([{"drive_m": 1}, {"fly_m": 2}])"),
        2, "/1: expected one of {\"drive_m\": d}, {\"turn_deg\": a}, {\"wait_s\": t}, got an unknown segment \"fly_m\""},
+      // A number beyond a double (nlohmann's out_of_range.406) was an "internal error".
+      {"script_number_overflow",
+       run + "--duration 1 --controller script --script " +
+           WriteTemp("script_overflow.json", R"([{"drive_m": 1e3081}])"),
+       2, ": expected a finite number (within ±1.8e308), got 1e3081"},
+      {"set_number_overflow", run + "--duration 1 --set seed=1e3081", 2,
+       "--set seed=1e3081: expected a non-negative integer below 2^64, got 1e3081"},
       {"generate_to_full_device", "generate --rooms 2 -o /dev/full", 1,
        "/dev/full: write failed: No space left on device"},
       {"import_to_full_device", "import-r2v " + kPlan + " --px-per-m 48.7 -o /dev/full", 1,

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <set>
 
@@ -224,6 +225,20 @@ TEST(McShardTest, MergeRefusesMissingRepeatedAndForeignShards) {
   const auto foreign = Irslam("mc-merge " + d0 + " " + d1 + " " + (root / "other").string() + " --out " + (root / "m3").string());
   EXPECT_EQ(foreign.status, 2);
   EXPECT_NE(foreign.output.find("/config/duration_s: 2.0 vs 3.0"), std::string::npos) << foreign.output;
+
+  // A hand-edited shard.json with a number beyond a double's range.
+  {
+    const fs::path json = root / "2" / "shard" / "shard.json";
+    std::string text = Slurp(json);
+    const std::size_t at = text.find("\"runs\": 6");
+    ASSERT_NE(at, std::string::npos) << text;
+    text.replace(at, 10, "\"runs\": 6e999");
+    std::ofstream(json, std::ios::binary) << text;
+    const auto overflow = Irslam("mc-merge " + d0 + " " + d1 + " " + d2 + " --out " + (root / "m5").string());
+    EXPECT_EQ(overflow.status, 2) << overflow.output;
+    EXPECT_NE(overflow.output.find("shard.json: expected a finite number (within ±1.8e308), got 6e999"),
+              std::string::npos) << overflow.output;
+  }
 
   const auto not_mc = Irslam("mc-merge " + kWorldsDir + " --out " + (root / "m4").string());
   EXPECT_EQ(not_mc.status, 2);

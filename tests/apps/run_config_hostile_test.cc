@@ -81,6 +81,17 @@ TEST(RunConfigHostileTest, OversizedTextIsRefusedBeforeParsing) {
   EXPECT_EQ(ConfigReadMessage(huge).rfind("c.json: expected a config.json of at most 8 MiB", 0), 0u) << ConfigReadMessage(huge);
 }
 
+// A number beyond a double's range stops nlohmann's parser with out_of_range.406, not a
+// parse error: found by fuzz/run_config_fuzz ("seed": 1e3081 escaped as an exception).
+TEST(RunConfigHostileTest, ANumberBeyondADoubleIsRefusedWithItsPlace) {
+  EXPECT_EQ(ConfigReadMessage(Replaced(Valid(), "\"seed\": 1", "\"seed\": 1e3081")),
+            "c.json: /seed: expected a finite number (within ±1.8e308), got 1e3081");
+  EXPECT_EQ(ConfigReadMessage(Replaced(Valid(), "\"script\": []", "\"script\": [{\"wait_s\": 1}, {\"drive_m\": -2e400}]")),
+            "c.json: /controller/script/1/drive_m: expected a finite number (within ±1.8e308), got -2e400");
+  EXPECT_EQ(ConfigReadMessage(Replaced(Valid(), "\"script\": []", "\"script\": [5, 1e999]")),
+            "c.json: /controller/script/1: expected a finite number (within ±1.8e308), got 1e999");
+}
+
 // controller.script is read by the reader of script files (apps/script_json.h): the same
 // ranges, the place of the segment below the key.
 TEST(RunConfigHostileTest, ScriptSegmentsAreRangeCheckedAsInAScriptFile) {
