@@ -20,8 +20,11 @@ int CalibrateOdometryCommand(const CalibrateOptions& o) {
         config.controller.speed_m_s = speed;
         config.wheel_radius_tolerance_rel = o.wheel_tolerance;
         CheckRunnable(world, config);
-        const RunResult run = Run(world, config);
-        const auto w = OdometryWindowErrors(world.robot, run, o.window_s, o.remove_wheel_bias);
+        // Streamed: each step's 32 bytes of counts and errors, never the steps themselves.
+        OdometryIntervals intervals(world.robot);
+        Run(world, config, [&](const StepView& view) { intervals.Add(view.step); }, {}, {},
+            StepStorage::kStream);
+        const auto w = intervals.WindowErrors(o.window_s, o.remove_wheel_bias);
         windows.insert(windows.end(), w.begin(), w.end());
       }
     }

@@ -9,25 +9,38 @@
 
 namespace irslam::app {
 
+OdometryIntervals::OdometryIntervals(const worlds::RobotDef& robot)
+    : robot_(robot), counts_per_m_(robot.encoder_counts_per_rev / (2.0 * kPi * robot.wheel_radius_m)) {}
+
+void OdometryIntervals::Add(const StepRecord& s) {
+  if (!started_) {
+    started_ = true;
+    previous_ = s.truth;
+    return;
+  }
+  const double dtheta = WrapAngle(s.truth.theta_rad - previous_.theta_rad);
+  const double mid = previous_.theta_rad + 0.5 * dtheta;
+  const double ds = (s.truth.x - previous_.x) * std::cos(mid) + (s.truth.y - previous_.y) * std::sin(mid);
+  previous_ = s.truth;
+  const double true_left = (ds - 0.5 * robot_.wheel_base_m * dtheta) * counts_per_m_;
+  const double true_right = (ds + 0.5 * robot_.wheel_base_m * dtheta) * counts_per_m_;
+  u_.push_back({static_cast<double>(s.ticks_left), static_cast<double>(s.ticks_right)});
+  e_.push_back({s.ticks_left - true_left, s.ticks_right - true_right});
+}
+
 std::vector<CalibrationWindowError> OdometryWindowErrors(const worlds::RobotDef& robot,
                                                          const RunResult& run, double window_s,
                                                          bool remove_wheel_bias) {
-  const double counts_per_m = robot.encoder_counts_per_rev / (2.0 * kPi * robot.wheel_radius_m);
-  const int per_window = std::max(1, static_cast<int>(std::lround(window_s * robot.encoder_rate_hz)));
-  // Per interval and wheel: measured counts u and error e = u − u_true.
-  std::vector<std::array<double, 2>> u, e;
-  Pose2 previous = run.steps.empty() ? Pose2{} : run.steps.front().truth;
-  for (std::size_t k = 1; k < run.steps.size(); ++k) {
-    const StepRecord& s = run.steps[k];
-    const double dtheta = WrapAngle(s.truth.theta_rad - previous.theta_rad);
-    const double mid = previous.theta_rad + 0.5 * dtheta;
-    const double ds = (s.truth.x - previous.x) * std::cos(mid) + (s.truth.y - previous.y) * std::sin(mid);
-    previous = s.truth;
-    const double true_left = (ds - 0.5 * robot.wheel_base_m * dtheta) * counts_per_m;
-    const double true_right = (ds + 0.5 * robot.wheel_base_m * dtheta) * counts_per_m;
-    u.push_back({static_cast<double>(s.ticks_left), static_cast<double>(s.ticks_right)});
-    e.push_back({s.ticks_left - true_left, s.ticks_right - true_right});
-  }
+  OdometryIntervals intervals(robot);
+  for (const StepRecord& s : run.steps) intervals.Add(s);
+  return intervals.WindowErrors(window_s, remove_wheel_bias);
+}
+
+std::vector<CalibrationWindowError> OdometryIntervals::WindowErrors(double window_s,
+                                                                    bool remove_wheel_bias) const {
+  const int per_window = std::max(1, static_cast<int>(std::lround(window_s * robot_.encoder_rate_hz)));
+  const std::vector<std::array<double, 2>>& u = u_;
+  std::vector<std::array<double, 2>> e = e_;
   if (remove_wheel_bias) {
     // A wheel of radius r·(1 + ε) counts u = u_true / (1 + ε) ≈ u_true·(1 − ε): e ≈ −ε u.
     // ε per wheel is the median over the run's windows of −Σe / Σu (robust to the windows

@@ -15,6 +15,7 @@
 // a_u from b_u (at one speed |u| is constant and only a_u·|u| + b_u is identifiable).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -28,6 +29,23 @@ struct CalibrationWindowError {
   double sum_abs_u{0.0};       // Σ |u_i|
   double sum_u2{0.0};          // Σ u_i²
   int intervals{0};
+};
+
+// Each encoder interval's measured counts u and error e = u − u_true per wheel, gathered one
+// step at a time (a run that streams its steps keeps 32 bytes of each instead of the step).
+class OdometryIntervals {
+ public:
+  explicit OdometryIntervals(const worlds::RobotDef& robot);
+  void Add(const StepRecord& s);
+  // The per-wheel window errors, as OdometryWindowErrors below.
+  std::vector<CalibrationWindowError> WindowErrors(double window_s, bool remove_wheel_bias) const;
+
+ private:
+  worlds::RobotDef robot_;
+  double counts_per_m_;
+  bool started_{false};
+  Pose2 previous_;
+  std::vector<std::array<double, 2>> u_, e_;
 };
 
 // The per-wheel window errors of one run. With `remove_wheel_bias` each wheel's constant
