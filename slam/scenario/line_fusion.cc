@@ -1,6 +1,8 @@
 #include "slam/scenario/line_fusion.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -29,35 +31,72 @@ bool MappedLineCovers(const EkfSlam& f, const Eigen::Vector2d& wall, double lo, 
 
 int FuseCoincidentLines(ScenarioBranch& branch, const ScenarioOptions& o) {
   EkfSlam& f = branch.filter;
-  const std::vector<MapLine> lines = MapLines(f);
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    for (std::size_t j = i + 1; j < lines.size(); ++j) {
-      const MapLine& x = lines[i];
-      const MapLine& y = lines[j];
-      if (x.block->id == y.block->id) continue;
-      const auto key = std::make_pair(std::make_pair(x.block->id, x.segment),
-                                      std::make_pair(y.block->id, y.segment));
-      if (branch.fused_lines.contains(key)) continue;
-      Eigen::Vector2d delta = x.wall - y.wall;
-      delta(1) = WrapAngle(delta(1));
-      if (delta.norm() < 1e-9) continue;  // one by construction (a chained corner's segment)
-      if (std::abs(delta(1)) > o.duplicate_angle_rad) continue;
-      if (std::abs(delta(0)) > o.duplicate_offset_m) continue;
-      Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, f.state_size());
-      H.middleCols(x.block->offset, x.block->dim) += x.J.leftCols(x.block->dim);
-      H.middleCols(y.block->offset, y.block->dim) -= y.J.leftCols(y.block->dim);
-      // A perfect constraint, kept regular: a chained corner's direction is the one it
-      // came from exactly, so that part of Δ can have no variance at all.
-      const double sigma = 1e-5;
-      const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * sigma * sigma;
-      const Eigen::Matrix2d S = f.ProjectedCovariance(H) + R;
-      const Eigen::LDLT<Eigen::Matrix2d> ldlt(S);
-      if (ldlt.info() != Eigen::Success || (ldlt.vectorD().array() <= 0.0).any()) continue;
-      if (delta.dot(ldlt.solve(delta)) > o.merge_wall_chi2) continue;
-      f.ApplyLinearUpdate(H, -delta, R);  // the blocks (and `lines`) are stale after this
-      branch.fused_lines.insert(key);
-      return 1;  // the lines moved: look again next scan
+  // The map's lines in MapLines order, first only their (r, φ) (LineParams: the same values
+  // MapLineOf gives). Only pairs within duplicate_offset_m in r can fuse, so the pairs are
+  // found by a sweep over the lines sorted by r (|r_x − r_y| computed as the test below
+  // computes it: rounding is monotone, so the sweep stops exactly where the test would start
+  // to fail) and then tried in the (i, j) order of the full double loop: the same pair fuses.
+  struct Line {
+    const StateBlock* block;
+    CornerSegment segment;
+    Eigen::Vector2d wall;
+  };
+  std::vector<Line> lines;
+  bool finite = true;
+  for (const StateBlock& b : f.blocks()) {
+    if (!IsMapFeature(b)) continue;
+    for (CornerSegment segment : SegmentsOf(b)) {
+      lines.push_back({&b, segment, LineParams(f, b, segment)});
+      finite = finite && std::isfinite(lines.back().wall(0));
     }
+  }
+  const int count = static_cast<int>(lines.size());
+  std::vector<std::pair<int, int>> pairs;  // (i, j), i < j
+  if (finite) {
+    std::vector<int> by_r(count);
+    for (int i = 0; i < count; ++i) by_r[i] = i;
+    std::sort(by_r.begin(), by_r.end(),
+              [&](int a, int b) { return lines[a].wall(0) < lines[b].wall(0); });
+    for (int a = 0; a < count; ++a) {
+      const double r_a = lines[by_r[a]].wall(0);
+      for (int b = a + 1; b < count && lines[by_r[b]].wall(0) - r_a <= o.duplicate_offset_m; ++b) {
+        pairs.emplace_back(std::min(by_r[a], by_r[b]), std::max(by_r[a], by_r[b]));
+      }
+    }
+    std::sort(pairs.begin(), pairs.end());
+  } else {  // not comparable: every pair, as the test below decides them
+    for (int i = 0; i < count; ++i) {
+      for (int j = i + 1; j < count; ++j) pairs.emplace_back(i, j);
+    }
+  }
+  for (const auto& [i, j] : pairs) {
+    const Line& x = lines[i];
+    const Line& y = lines[j];
+    if (x.block->id == y.block->id) continue;
+    Eigen::Vector2d delta = x.wall - y.wall;
+    delta(1) = WrapAngle(delta(1));
+    if (delta.norm() < 1e-9) continue;  // one by construction (a chained corner's segment)
+    if (std::abs(delta(1)) > o.duplicate_angle_rad) continue;
+    if (std::abs(delta(0)) > o.duplicate_offset_m) continue;
+    const auto key = std::make_pair(std::make_pair(x.block->id, x.segment),
+                                    std::make_pair(y.block->id, y.segment));
+    if (branch.fused_lines.contains(key)) continue;
+    const MapLine mx = MapLineOf(f, *x.block, x.segment);
+    const MapLine my = MapLineOf(f, *y.block, y.segment);
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, f.state_size());
+    H.middleCols(x.block->offset, x.block->dim) += mx.J.leftCols(x.block->dim);
+    H.middleCols(y.block->offset, y.block->dim) -= my.J.leftCols(y.block->dim);
+    // A perfect constraint, kept regular: a chained corner's direction is the one it
+    // came from exactly, so that part of Δ can have no variance at all.
+    const double sigma = 1e-5;
+    const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * sigma * sigma;
+    const Eigen::Matrix2d S = f.ProjectedCovariance(H) + R;
+    const Eigen::LDLT<Eigen::Matrix2d> ldlt(S);
+    if (ldlt.info() != Eigen::Success || (ldlt.vectorD().array() <= 0.0).any()) continue;
+    if (delta.dot(ldlt.solve(delta)) > o.merge_wall_chi2) continue;
+    f.ApplyLinearUpdate(H, -delta, R);  // the blocks (and `lines`) are stale after this
+    branch.fused_lines.insert(key);
+    return 1;  // the lines moved: look again next scan
   }
   return 0;
 }
