@@ -39,10 +39,27 @@ bool WellInsideExtent(const StateBlock& b, CornerSegment segment, double along_m
 
 }  // namespace
 
+std::vector<LineParamsOf> BranchLineParams(const EkfSlam& f) {
+  std::vector<LineParamsOf> out;
+  for (const StateBlock& b : f.blocks()) {
+    if (!IsMapFeature(b)) continue;
+    for (CornerSegment segment : SegmentsOf(b)) out.push_back({&b, segment, LineParams(f, b, segment)});
+  }
+  return out;
+}
+
 std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int sensor,
                                                double range_m,
                                                const std::vector<PredictedHit>& hits,
                                                const ScenarioOptions& o) {
+  return EnumerateCandidates(branch, sensor, range_m, hits, o, BranchLineParams(branch.filter));
+}
+
+std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int sensor,
+                                               double range_m,
+                                               const std::vector<PredictedHit>& hits,
+                                               const ScenarioOptions& o,
+                                               const std::vector<LineParamsOf>& map_lines) {
   const EkfSlam& f = branch.filter;
   std::vector<BeamCandidate> out;
   for (const PredictedHit& h : hits) {
@@ -70,16 +87,22 @@ std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int
     bool from_corner;
     CornerSegment segment;
   };
+  // The offset test needs only the line (r, φ), so the full MapLineOf (end points) is made
+  // only for the lines that pass it; the lines are visited in the same order either way.
   std::vector<OpenLine> lines;
-  for (const MapLine& m : MapLines(f)) {
-    const StateBlock& b = *m.block;
+  for (const LineParamsOf& l : map_lines) {
+    const StateBlock& b = *l.block;
+    const double offset_m = WallSignedDistance(l.wall, p);
+    if (std::abs(offset_m) < min_offset_m || std::abs(offset_m) > o.corner_max_offset_m) continue;
     if (b.kind == StateKind::kWall) {
+      const MapLine m = MapLineOf(f, b, l.segment);
       // The corner ends W where W's direction leads (W comes in) when the robot heads along W.
       const bool at_max_end = std::cos(pose(2) - m.wall(1)) > 0.0;
       const Vec2 u = UnitVector(m.wall(1));
       lines.push_back({m.wall, at_max_end, Dot(u, at_max_end ? m.b : m.a), b.id, false,
                        CornerSegment::kA});
-    } else if (o.chain_corners && !branch.closed_segments.contains({b.id, m.segment})) {
+    } else if (o.chain_corners && !branch.closed_segments.contains({b.id, l.segment})) {
+      const MapLine m = MapLineOf(f, b, l.segment);
       // The segment runs from c along d; the robot must head along d, to its open end.
       if (std::cos(pose(2) - m.direction_rad) <= 0.0) continue;
       const Vec2 u = UnitVector(m.wall(1));
@@ -143,26 +166,30 @@ std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int
 
 std::vector<PredictedHit> PredictHits(const ScenarioBranch& branch, int sensor,
                                       const ScenarioOptions& o) {
+  return PredictHits(branch, sensor, o, BranchLineParams(branch.filter));
+}
+
+std::vector<PredictedHit> PredictHits(const ScenarioBranch& branch, int sensor,
+                                      const ScenarioOptions& o,
+                                      const std::vector<LineParamsOf>& lines) {
   const EkfSlam& f = branch.filter;
   const SensorModel& model = f.robot().sensors[sensor];
   const Vec2 origin = MakeBeamRay(f.mean().head<3>(), model).origin;
   std::vector<PredictedHit> out;
-  for (const StateBlock& b : f.blocks()) {
-    if (!IsMapFeature(b)) continue;
-    for (CornerSegment segment : SegmentsOf(b)) {
-      // Out of reach: the line is farther from the sensor than its maximum range.
-      const Eigen::Vector2d line = LineParams(f, b, segment);
-      if (std::abs(WallSignedDistance(line, origin)) > model.max_range_m) continue;
-      PredictedHit h;
-      h.obs = f.PredictBeam(b.id, segment, sensor, 0.0);
-      const bool closed = branch.closed_segments.contains({b.id, segment});
-      if (!h.obs.valid || !WithinExtent(b, segment, h.obs.along_m, closed, o)) continue;
-      h.S = f.InnovationCovariance(std::span(&h.obs, 1))(0, 0);
-      h.in_range = h.obs.predicted_m >= model.min_range_m &&
-                   h.obs.predicted_m <= model.max_range_m - o.missed_range_margin_m;
-      h.well_inside = WellInsideExtent(b, segment, h.obs.along_m, o);
-      out.push_back(h);
-    }
+  for (const LineParamsOf& l : lines) {
+    const StateBlock& b = *l.block;
+    const CornerSegment segment = l.segment;
+    // Out of reach: the line is farther from the sensor than its maximum range.
+    if (std::abs(WallSignedDistance(l.wall, origin)) > model.max_range_m) continue;
+    PredictedHit h;
+    h.obs = f.PredictBeam(b.id, segment, sensor, 0.0);
+    const bool closed = branch.closed_segments.contains({b.id, segment});
+    if (!h.obs.valid || !WithinExtent(b, segment, h.obs.along_m, closed, o)) continue;
+    h.S = f.InnovationCovariance(std::span(&h.obs, 1))(0, 0);
+    h.in_range = h.obs.predicted_m >= model.min_range_m &&
+                 h.obs.predicted_m <= model.max_range_m - o.missed_range_margin_m;
+    h.well_inside = WellInsideExtent(b, segment, h.obs.along_m, o);
+    out.push_back(h);
   }
   return out;
 }

@@ -41,12 +41,25 @@ struct PredictedHit {
   bool well_inside{false};  // inside the extent by missed_inner_margin_m
 };
 
+// The map's lines (r, φ) of one filter state in MapLines order (LineParams): computed once
+// per branch and scan, shared by its beams' PredictHits and EnumerateCandidates.
+struct LineParamsOf {
+  const StateBlock* block;
+  CornerSegment segment;
+  Eigen::Vector2d wall;
+};
+std::vector<LineParamsOf> BranchLineParams(const EkfSlam& f);
+
 // Every feature that predicts a hit of beam `sensor` (for candidates, and for missed
 // detections: a reading beyond an in-range predicted hit by more than missed_sigmas σ, or no
 // return although a hit well inside an extent was predicted, means a mapped feature should
 // have been seen and was not).
 std::vector<PredictedHit> PredictHits(const ScenarioBranch& branch, int sensor,
                                       const ScenarioOptions& options);
+// … with the branch's lines of BranchLineParams(branch.filter).
+std::vector<PredictedHit> PredictHits(const ScenarioBranch& branch, int sensor,
+                                      const ScenarioOptions& options,
+                                      const std::vector<LineParamsOf>& lines);
 
 // The candidates of beam `sensor` with reading `range_m` in `branch` (its predicted `hits`),
 // unexplained last.
@@ -54,5 +67,11 @@ std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int
                                                double range_m,
                                                const std::vector<PredictedHit>& hits,
                                                const ScenarioOptions& options);
+// … with the branch's lines of BranchLineParams(branch.filter).
+std::vector<BeamCandidate> EnumerateCandidates(const ScenarioBranch& branch, int sensor,
+                                               double range_m,
+                                               const std::vector<PredictedHit>& hits,
+                                               const ScenarioOptions& options,
+                                               const std::vector<LineParamsOf>& lines);
 
 }  // namespace irslam::slam::scenario

@@ -61,9 +61,10 @@ void ScoreBranchChildren(const ScenarioBranch& branch, int bi,
   const int sensors = static_cast<int>(scan.size());
   double base = branch.log_likelihood;
   std::vector<std::vector<PredictedHit>> hits(sensors);
+  const std::vector<LineParamsOf> lines = BranchLineParams(branch.filter);
   for (int i = 0; i < sensors; ++i) {
     if (scan[i].status == RangeReading::Status::kInvalid) continue;
-    hits[i] = PredictHits(branch, i, o);
+    hits[i] = PredictHits(branch, i, o, lines);
     if (scan[i].status != RangeReading::Status::kNoReturn) continue;
     for (const PredictedHit& h : hits[i]) {
       if (h.in_range && h.well_inside) {
@@ -84,7 +85,7 @@ void ScoreBranchChildren(const ScenarioBranch& branch, int bi,
     }
     return false;
   };
-  for (int i : beams) cands.push_back(EnumerateCandidates(branch, i, scan[i].range_m, hits[i], o));
+  for (int i : beams) cands.push_back(EnumerateCandidates(branch, i, scan[i].range_m, hits[i], o, lines));
 
   std::vector<int> choice(beams.size(), 0);
   while (true) {
