@@ -403,9 +403,63 @@ void EkfSlam::JosephUpdate(const Eigen::MatrixXd& M, const Eigen::MatrixXd& S,
   x_.noalias() += K * nu;
   // Joseph form (I − KH) P (I − KH)ᵀ + K R Kᵀ = P − K Mᵀ − M Kᵀ + K S Kᵀ.
   const Eigen::MatrixXd KS_minus_M = K * S - M;
-  P_.noalias() += KS_minus_M * K.transpose();
-  P_.noalias() -= K * M.transpose();
-  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  const Eigen::Index n = P_.rows(), m = K.cols();
+  if (m + 2 * n < 20 || m > 7) {
+    // Small states: Eigen's coefficient-based product (EIGEN_GEMM_TO_COEFFBASED_THRESHOLD).
+    P_.noalias() += KS_minus_M * K.transpose();
+    P_.noalias() -= K * M.transpose();
+    P_ = 0.5 * (P_ + P_.transpose()).eval();
+  } else {
+    // The same three steps in place, with the arithmetic of Eigen's matrix-product kernel
+    // for an inner size below its peeling (8): each entry's products accumulated from 0 in k
+    // order, added to (then subtracted from) the entry; then each pair averaged. No temporary
+    // n × n matrix; the first pass runs down columns (vectorisable across rows, each entry's
+    // own operations unchanged).
+    const double* A = KS_minus_M.data();
+    const double* Kd = K.data();
+    const double* Md = M.data();
+    double* P = P_.data();
+    for (Eigen::Index j = 0; j < n; ++j) {
+      double* col = P + j * n;
+      if (m == 1) {
+        const double k0 = Kd[j], m0 = Md[j];
+        for (Eigen::Index i = 0; i < n; ++i) {
+          const double plus = A[i] * k0 + 0.0;
+          const double minus = Kd[i] * m0 + 0.0;
+          col[i] = (col[i] + plus) - minus;
+        }
+      } else if (m == 2) {
+        const double k0 = Kd[j], k1 = Kd[n + j], m0 = Md[j], m1 = Md[n + j];
+        for (Eigen::Index i = 0; i < n; ++i) {
+          const double plus = A[n + i] * k1 + (A[i] * k0 + 0.0);
+          const double minus = Kd[n + i] * m1 + (Kd[i] * m0 + 0.0);
+          col[i] = (col[i] + plus) - minus;
+        }
+      } else {
+        for (Eigen::Index i = 0; i < n; ++i) {
+          double plus = 0.0, minus = 0.0;
+          for (Eigen::Index k = 0; k < m; ++k) {
+            plus = A[k * n + i] * Kd[k * n + j] + plus;
+            minus = Kd[k * n + i] * Md[k * n + j] + minus;
+          }
+          col[i] = (col[i] + plus) - minus;
+        }
+      }
+    }
+    constexpr Eigen::Index kTile = 16;  // the averaging pass, in tiles (column and row access)
+    for (Eigen::Index j0 = 0; j0 < n; j0 += kTile) {
+      for (Eigen::Index i0 = 0; i0 <= j0; i0 += kTile) {
+        const Eigen::Index j1 = std::min(n, j0 + kTile), i1 = std::min(n, i0 + kTile);
+        for (Eigen::Index j = j0; j < j1; ++j) {
+          for (Eigen::Index i = i0; i < std::min(i1, j); ++i) {
+            const double v = 0.5 * (P[j * n + i] + P[i * n + j]);
+            P[j * n + i] = v;
+            P[i * n + j] = v;
+          }
+        }
+      }
+    }
+  }
   WrapAngles();
   Changed();
 }
