@@ -83,17 +83,40 @@ int FuseCoincidentLines(ScenarioBranch& branch, const ScenarioOptions& o) {
     if (branch.fused_lines.contains(key)) continue;
     const MapLine mx = MapLineOf(f, *x.block, x.segment);
     const MapLine my = MapLineOf(f, *y.block, y.segment);
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, f.state_size());
-    H.middleCols(x.block->offset, x.block->dim) += mx.J.leftCols(x.block->dim);
-    H.middleCols(y.block->offset, y.block->dim) -= my.J.leftCols(y.block->dim);
+    // H = J_x on x's columns, −J_y on y's (disjoint blocks), zero elsewhere. Its projected
+    // covariance H P Hᵀ as EkfSlam::ProjectedCovariance computes it (the same non-zero
+    // columns in ascending order, the same products), without the 2 × n matrix.
+    const StateBlock* first = x.block->offset < y.block->offset ? x.block : y.block;
+    const StateBlock* second = first == x.block ? y.block : x.block;
+    std::vector<int> cols;
+    std::vector<Eigen::Vector2d> entries;
+    for (const StateBlock* b : {first, second}) {
+      const bool is_x = b == x.block;
+      const Eigen::Matrix<double, 2, 3>& J = is_x ? mx.J : my.J;
+      for (int k = 0; k < b->dim; ++k) {
+        const Eigen::Vector2d h = is_x ? Eigen::Vector2d(0.0 + J(0, k), 0.0 + J(1, k))
+                                       : Eigen::Vector2d(0.0 - J(0, k), 0.0 - J(1, k));
+        if ((h.array() != 0.0).any()) {
+          cols.push_back(b->offset + k);
+          entries.push_back(h);
+        }
+      }
+    }
+    Eigen::MatrixXd G_c(2, static_cast<Eigen::Index>(cols.size()));
+    for (std::size_t c = 0; c < cols.size(); ++c) G_c.col(static_cast<Eigen::Index>(c)) = entries[c];
+    const Eigen::MatrixXd GPG = G_c * f.CovarianceOf(cols) * G_c.transpose();
+    const Eigen::MatrixXd projected = 0.5 * (GPG + GPG.transpose());
     // A perfect constraint, kept regular: a chained corner's direction is the one it
     // came from exactly, so that part of Δ can have no variance at all.
     const double sigma = 1e-5;
     const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * sigma * sigma;
-    const Eigen::Matrix2d S = f.ProjectedCovariance(H) + R;
+    const Eigen::Matrix2d S = projected + R;
     const Eigen::LDLT<Eigen::Matrix2d> ldlt(S);
     if (ldlt.info() != Eigen::Success || (ldlt.vectorD().array() <= 0.0).any()) continue;
     if (delta.dot(ldlt.solve(delta)) > o.merge_wall_chi2) continue;
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, f.state_size());
+    H.middleCols(x.block->offset, x.block->dim) += mx.J.leftCols(x.block->dim);
+    H.middleCols(y.block->offset, y.block->dim) -= my.J.leftCols(y.block->dim);
     f.ApplyLinearUpdate(H, -delta, R);  // the blocks (and `lines`) are stale after this
     branch.fused_lines.insert(key);
     return 1;  // the lines moved: look again next scan
