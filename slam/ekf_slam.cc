@@ -102,10 +102,27 @@ void EkfSlam::Predict(double counts_left, double counts_right,
   Eigen::MatrixXd P_rr_next = F_r * P_rr * F_r.transpose();
   P_rr_next.topLeftCorner<3, 3>() += G * Q * G.transpose();
   P.topLeftCorner(r, r) = 0.5 * (P_rr_next + P_rr_next.transpose());
-  if (n > r) {
+  if (n > r && (r + r + (n - r) < 20 || r > 7)) {  // Eigen's coefficient-based product
     const Eigen::MatrixXd P_rm = F_r * P.topRightCorner(r, n - r);
     P.topRightCorner(r, n - r) = P_rm;
     P.bottomLeftCorner(n - r, r) = P_rm.transpose();
+  } else if (n > r) {
+    // P_rm ← F_r P_rm in place, with the arithmetic of Eigen's matrix-product kernel for an
+    // inner size below 8 (each entry accumulated from 0 in k order), mirrored to P_mr.
+    double* Pd = P.data();
+    double v[8];
+    for (int c = r; c < n; ++c) {
+      double* col = Pd + static_cast<Eigen::Index>(c) * n;
+      for (int i = 0; i < r; ++i) {
+        double acc = 0.0;
+        for (int k = 0; k < r; ++k) acc = F_r(i, k) * col[k] + acc;
+        v[i] = acc;
+      }
+      for (int i = 0; i < r; ++i) {
+        col[i] = v[i];
+        Pd[static_cast<Eigen::Index>(i) * n + c] = v[i];
+      }
+    }
   }
   if (compressed() && passive_) Phi_.topRows(r) = (F_r * Phi_.topRows(r)).eval();
   x_.head<3>() = predicted;
