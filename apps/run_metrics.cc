@@ -5,71 +5,6 @@
 #include "core/angle.h"
 
 namespace irslam::app {
-namespace {
-
-// The infinite line {p : n(φ)·p = r} a committed beam was put on.
-struct Line {
-  double r_m, phi_rad;
-};
-
-std::optional<Line> DecisionLine(const slam::BeamDecision& d, const std::vector<slam::MapFeature>& map) {
-  using Kind = slam::BeamDecision::Kind;
-  for (const slam::MapFeature& f : map) {
-    if (f.id != d.feature_id) continue;
-    if (f.type == slam::MapFeature::Type::kWall) return Line{f.params[0], f.params[1]};
-    const Vec2 c{f.params[0], f.params[1]};
-    const double phi = d.kind == Kind::kCornerB ? f.params[2] + 0.5 * kPi : f.params[2];
-    return Line{Dot(Perp(UnitVector(phi)), c), phi};
-  }
-  return std::nullopt;
-}
-
-// Same line as the true wall, orientation-free, within the map matching gates.
-bool SameLine(const Line& line, const worlds::TrueWall& wall, const slam::MapMatchOptions& gates) {
-  const double angle = std::abs(WrapAngle(2.0 * (line.phi_rad - wall.phi_rad))) / 2.0;
-  const Vec2 mid = 0.5 * (wall.a + wall.b);
-  const double offset = std::abs(Dot(Perp(UnitVector(line.phi_rad)), mid) - line.r_m);
-  return angle <= gates.max_wall_angle_rad && offset <= gates.max_wall_offset_m;
-}
-
-AssociationConfusion ScoreDecisions(const RunResult& result, const worlds::TrueMap& true_map) {
-  using Kind = slam::BeamDecision::Kind;
-  AssociationConfusion c;
-  const slam::MapMatchOptions gates;
-  for (const slam::BeamDecision& d : result.decisions) {
-    if (d.scan < 0 || d.scan >= static_cast<std::int64_t>(result.scan_labels.size())) continue;
-    const std::vector<int>& labels = result.scan_labels[static_cast<std::size_t>(d.scan)];
-    if (d.sensor < 0 || d.sensor >= static_cast<int>(labels.size())) continue;
-    const int label = labels[static_cast<std::size_t>(d.sensor)];
-    if (label == -2) continue;  // not a valid reading
-    ++c.beams;
-    const bool on_wall = label >= 0;
-    switch (d.kind) {
-      case Kind::kDropped: ++c.dropped; break;
-      case Kind::kClutter: ++(on_wall ? c.wall_as_clutter : c.clutter_as_clutter); break;
-      case Kind::kNewWall:
-      case Kind::kNewCorner:
-        ++c.new_feature;
-        if (!on_wall) ++c.new_feature_on_clutter;
-        break;
-      case Kind::kKnownWall:
-      case Kind::kCornerA:
-      case Kind::kCornerB: {
-        if (!on_wall) {
-          ++c.clutter_as_feature;
-          break;
-        }
-        const std::optional<Line> line = DecisionLine(d, result.map);
-        const bool correct = line && SameLine(*line, true_map.walls[static_cast<std::size_t>(label)], gates);
-        ++(correct ? c.feature_correct : c.feature_wrong);
-        break;
-      }
-    }
-  }
-  return c;
-}
-
-}  // namespace
 
 slam::TrueMapRef MakeTrueMapRef(
     const worlds::TrueMap& map, const std::vector<bool>& wall_seen,
@@ -85,7 +20,7 @@ slam::TrueMapRef MakeTrueMapRef(
   for (std::size_t i = 0; i < map.corners.size(); ++i) {
     const worlds::TrueCorner& c = map.corners[i];
     ref.corners.push_back({c.p, c.concave, c.right_angle, c.phi_c_rad,
-                           i < corner_seen.size() && corner_seen[i]});
+                           i < corner_seen.size() && corner_seen[i], c.wall_in, c.wall_out});
   }
   return ref;
 }
@@ -135,12 +70,12 @@ RunMetrics ComputeMetrics(const worlds::World& world, const worlds::TrueMap& tru
     // A plugged estimator associates beams its own way.
     m.association = result.estimator_plugged ? "own" : std::string(Name(config.association));
     m.hypotheses_max = result.hypotheses_max;
-    m.map = slam::EvaluateMap(result.map,
-                              MakeTrueMapRef(true_map, result.wall_seen, result.corner_seen,
-                                             result.wall_seen_intervals));
+    const slam::TrueMapRef truth = MakeTrueMapRef(true_map, result.wall_seen, result.corner_seen,
+                                                  result.wall_seen_intervals);
+    m.map = slam::EvaluateMap(result.map, truth);
     m.counters = result.counters;
     if (!result.estimator_plugged && config.association == AssociationKind::kScenario) {
-      m.confusion = ScoreDecisions(result, true_map);
+      m.confusion = slam::ScoreAssociation(result.decisions, result.scan_labels, truth, &result.map);
     }
   }
   return m;

@@ -7,26 +7,12 @@
 
 #include "apps/coverage.h"
 #include "apps/run_loop.h"
+#include "slam/association_evaluation.h"
 #include "slam/map_evaluation.h"
 #include "slam/trajectory_evaluation.h"
 #include "worlds/true_map.h"
 
 namespace irslam::app {
-
-// Scenario association scored against the ground-truth hit labels (SPEC §6): a beam
-// committed to a mapped feature is correct when the feature's line (a wall, or the corner
-// segment it was given) is the labelled true wall's line (within the map matching gates).
-struct AssociationConfusion {
-  int beams{0};                  // valid beams with a committed decision
-  int feature_correct{0};        // on a true wall, committed to the feature of that wall
-  int feature_wrong{0};          // on a true wall, committed to a feature of another line
-  int clutter_as_feature{0};     // on clutter (label −1), committed to a feature
-  int wall_as_clutter{0};        // on a true wall, explained as clutter
-  int clutter_as_clutter{0};
-  int new_feature{0};            // used to initialise a feature (wall points, new corners)
-  int new_feature_on_clutter{0}; // … of which the beam was on clutter
-  int dropped{0};                // ambiguous too long
-};
 
 struct RunMetrics {
   std::string world;
@@ -44,7 +30,9 @@ struct RunMetrics {
   std::string estimator, association;
   int hypotheses_max{0};
   slam::MapMetrics map;
-  std::optional<AssociationConfusion> confusion;  // scenario association only
+  // Scenario association scored by identity against the ground-truth labels
+  // (slam/association_evaluation.h); scenario association only.
+  std::optional<slam::AssociationScore> confusion;
   int walls_true{0}, corners_true{0};
   slam::EstimatorCounters counters;
 };

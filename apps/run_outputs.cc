@@ -153,17 +153,29 @@ std::string MetricsToJson(const RunMetrics& m) {
                     {"band", {Round(band.lower), Round(band.upper)}}};
     }
     if (m.confusion) {
-      const AssociationConfusion& a = *m.confusion;
+      // Scored by identity (slam/association_evaluation.h): feature_wrong is a beam put on a
+      // map line that stands for another true line; feature_off_final_map is the geometric
+      // comparison with the final map, which also counts every beam of a line the map has
+      // since turned or moved.
+      const slam::AssociationScore& a = *m.confusion;
       out["association_confusion"] = {
           {"beams", a.beams},
           {"feature_correct", a.feature_correct},
           {"feature_wrong", a.feature_wrong},
+          {"feature_wrong_adjacent", a.feature_wrong_adjacent},
+          {"feature_wrong_parallel", a.feature_wrong_parallel},
+          {"feature_wrong_other", a.feature_wrong_other},
           {"clutter_as_feature", a.clutter_as_feature},
           {"wall_as_clutter", a.wall_as_clutter},
           {"clutter_as_clutter", a.clutter_as_clutter},
           {"new_feature", a.new_feature},
           {"new_feature_on_clutter", a.new_feature_on_clutter},
-          {"dropped", a.dropped}};
+          {"dropped", a.dropped},
+          {"lines", a.lines},
+          {"lines_impure", a.lines_impure},
+          {"wall_inits", a.wall_inits},
+          {"wall_inits_mixed", a.wall_inits_mixed},
+          {"feature_off_final_map", a.feature_off_final_map}};
     }
     j["slam"] = out;
   } else {

@@ -2,6 +2,7 @@
 # scenario based data association (SPEC §5.5, namespace irslam::slam::scenario), part of
 # this target.
 add_library(irslam_slam
+  association_evaluation.cc
   chi_square.cc
   corner_init.cc
   corner_model.cc

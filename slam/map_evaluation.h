@@ -49,6 +49,7 @@ struct TrueMapRef {
     bool right_angle{false};
     double phi_c_rad{0.0};  // φ_c in the corner-feature convention (right-angle corners)
     bool seen{false};
+    int wall_in{-1}, wall_out{-1};  // indices of the walls arriving at / leaving p (−1: unknown)
   };
   std::vector<Wall> walls;
   std::vector<Corner> corners;

@@ -2,9 +2,10 @@
 // diagnostics; never part of the estimator). For one run it prints
 //   - the wrong-association fraction by *identity*: every map line (wall, or a corner's
 //     segment) represents the true line (a class of collinear true walls) most of its beams
-//     hit; a beam put on a line of another identity is wrong. Unlike metrics.json's
-//     association_confusion (which compares with the *final* map's geometry and so calls every
-//     beam of a drifted map wrong) this counts what the association did.
+//     hit; a beam put on a line of another identity is wrong. The scoring is
+//     slam/association_evaluation.h, the same metrics.json's association_confusion reports;
+//     its feature_off_final_map (the comparison with the *final* map's geometry, which calls
+//     every beam of a drifted map wrong) is printed beside it.
 //   - where the wrong beams come from: beams on lines that were impure from their
 //     initialisation, beams of a true wall adjacent to the line's (sharing a vertex),
 //     parallel, or other; beams whose hit (in the estimate frame) lay beyond the line's
@@ -30,6 +31,7 @@
 #include "apps/run_loop.h"
 #include "apps/run_metrics.h"
 #include "core/angle.h"
+#include "slam/association_evaluation.h"
 #include "slam/feature_init.h"
 #include "slam/map_lines.h"
 #include "slam/scenario/scenario_estimator.h"
@@ -60,42 +62,15 @@ struct ScanTruth {
   bool lost_ids{false};   // features left it (a wall absorbed, a branch switch)
 };
 
-// Classes of collinear true walls (same direction within 2°, same line within 3 cm).
-std::vector<int> LineClasses(const worlds::TrueMap& map) {
-  const int n = static_cast<int>(map.walls.size());
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto find = [&](int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      const worlds::TrueWall& a = map.walls[i];
-      const worlds::TrueWall& b = map.walls[j];
-      if (std::abs(WrapAngle(a.phi_rad - b.phi_rad)) > DegToRad(2.0)) continue;
-      if (std::abs(a.r_m - b.r_m) > 0.03) continue;
-      parent[find(i)] = find(j);
-    }
-  }
-  std::vector<int> cls(n);
-  for (int i = 0; i < n; ++i) cls[i] = find(i);
-  return cls;
-}
-
 // Signed distance of p from the line (r, φ): n(φ)·p − r.
 double WallSignedDistanceTo(const Eigen::Vector2d& wall, Vec2 p) {
   return Dot(Perp(UnitVector(wall(1))), p) - wall(0);
 }
 
-bool Adjacent(const worlds::TrueMap& map, const std::vector<int>& cls, int ca, int cb,
+// Whether two line classes meet at a true vertex (slam/association_evaluation.h).
+bool Adjacent(const slam::TrueMapRef& truth, const std::vector<int>& cls, int ca, int cb,
               bool right_angle_only) {
-  for (const worlds::TrueCorner& c : map.corners) {
-    if (right_angle_only && !c.right_angle) continue;
-    const int x = cls[c.wall_in], y = cls[c.wall_out];
-    if ((x == ca && y == cb) || (x == cb && y == ca)) return true;
-  }
-  return false;
+  return slam::ClassesAdjacent(truth, cls, ca, cb, right_angle_only);
 }
 
 int Main(int argc, char** argv) {
@@ -138,7 +113,6 @@ int Main(int argc, char** argv) {
   }
   const worlds::World world = worlds::LoadWorld(world_path);
   const worlds::TrueMap true_map = worlds::ComputeTrueMap(world);
-  const std::vector<int> cls = LineClasses(true_map);
   const slam::EstimatorDef def = MakeEstimatorDef(world, config);
 
   std::vector<ScanTruth> scans;
@@ -201,40 +175,22 @@ int Main(int argc, char** argv) {
   }
   const RunMetrics metrics = ComputeMetrics(world, true_map, config, result);
 
-  // Identity of every map line: the class most of its beams (known and initialising) hit.
-  using Key = std::pair<int, int>;  // feature id, segment (0 A / wall, 1 B)
-  std::map<Key, std::map<int, int>> votes;
-  std::map<int, std::map<int, int>> wall_init_votes;  // wall id → class → beams
-  const auto key_of = [](const slam::BeamDecision& d) {
-    return Key{d.feature_id, d.kind == Kind::kCornerB ? 1 : 0};
-  };
-  const auto label_of = [&](const slam::BeamDecision& d) {
-    return scans[static_cast<std::size_t>(d.scan)].labels[static_cast<std::size_t>(d.sensor)];
-  };
-  for (const slam::BeamDecision& d : result.decisions) {
-    const int label = label_of(d);
-    if (label < 0 || d.feature_id < 0) continue;
-    if (d.kind == Kind::kKnownWall || d.kind == Kind::kCornerA || d.kind == Kind::kCornerB) {
-      ++votes[key_of(d)][cls[label]];
-    } else if (d.kind == Kind::kNewWall) {
-      ++wall_init_votes[d.feature_id][cls[label]];
-    }
-  }
-  // A wall's init beams vote for the line it became (wall id, or the corner segment it was
-  // absorbed into: the decisions report those on the segment; use the wall id's own votes).
-  std::map<Key, int> identity;
-  for (const auto& [key, v] : votes) {
-    std::map<int, int> all = v;
-    if (key.second == 0 && wall_init_votes.contains(key.first)) {
-      for (const auto& [c, n] : wall_init_votes.at(key.first)) all[c] += n;
-    }
-    identity[key] = std::max_element(all.begin(), all.end(), [](auto& x, auto& y) {
-                      return x.second < y.second;
-                    })->first;
-  }
+  // Identity of every map line: the class most of its beams (known and initialising) hit —
+  // the one implementation metrics.json's association_confusion uses.
+  const slam::TrueMapRef truth = MakeTrueMapRef(true_map, result.wall_seen, result.corner_seen,
+                                                result.wall_seen_intervals);
+  slam::ScanLabels scan_labels;
+  for (const ScanTruth& s : scans) scan_labels.push_back(s.labels);
+  const slam::AssociationIdentity ident =
+      slam::ComputeAssociationIdentity(result.decisions, scan_labels, truth);
+  const std::vector<int>& cls = ident.class_of;
+  using Key = slam::MapLineKey;
+  std::map<Key, int> identity = ident.identity;
+  std::map<int, std::map<int, int>> wall_init_votes = ident.init_votes;  // wall → class → beams
+  const auto key_of = [](const slam::BeamDecision& d) { return slam::LineKeyOf(d); };
+  const auto label_of = [&](const slam::BeamDecision& d) { return slam::LabelOf(d, scan_labels); };
 
-  int known = 0, wrong = 0, wrong_clutter = 0, wrong_adjacent = 0, wrong_parallel = 0,
-      wrong_other = 0, wrong_beyond = 0, known_beyond = 0;
+  int known = 0, wrong = 0, wrong_beyond = 0, known_beyond = 0;
   std::vector<int> known_by_min(11, 0), wrong_by_min(11, 0);
   std::map<Key, std::pair<int, int>> line_counts;  // known, wrong
   for (const slam::BeamDecision& d : result.decisions) {
@@ -242,7 +198,7 @@ int Main(int argc, char** argv) {
       continue;
     }
     const ScanTruth& s = scans[static_cast<std::size_t>(d.scan)];
-    const int label = s.labels[static_cast<std::size_t>(d.sensor)];
+    const int label = label_of(d);
     ++known;
     const int minute = std::min(10, static_cast<int>(s.time_s / 60.0));
     ++known_by_min[minute];
@@ -251,7 +207,7 @@ int Main(int argc, char** argv) {
     // Beyond the line's extent (estimate frame, the map before the scan)?
     bool beyond = false;
     for (const LineSnap& l : s.lines) {
-      if (l.id != d.feature_id || static_cast<int>(l.segment) != key.second) continue;
+      if (l.id != d.feature_id || static_cast<int>(l.segment) != key.segment) continue;
       const slam::HitPoint hp = slam::ComputeHitPoint(
           s.est_pose, def.robot.sensors[static_cast<std::size_t>(d.sensor)],
           s.ranges[static_cast<std::size_t>(d.sensor)]);
@@ -260,37 +216,11 @@ int Main(int argc, char** argv) {
       beyond = t < std::min(ta, tb) - 0.10 || t > std::max(ta, tb) + 0.10;
     }
     if (beyond) ++known_beyond;
-    const bool ok = label >= 0 && identity.contains(key) && cls[label] == identity[key];
-    if (ok) continue;
+    if (ident.Right(key, label)) continue;
     ++wrong;
     ++wrong_by_min[minute];
     ++line_counts[key].second;
     if (beyond) ++wrong_beyond;
-    if (label < 0) {
-      ++wrong_clutter;
-      continue;
-    }
-    const int id_cls = identity[key];
-    const double dphi = std::abs(WrapAngle(true_map.walls[label].phi_rad -
-                                           true_map.walls[id_cls].phi_rad));
-    if (Adjacent(true_map, cls, cls[label], id_cls, false)) {
-      ++wrong_adjacent;
-    } else if (dphi < DegToRad(10.0) || dphi > kPi - DegToRad(10.0)) {
-      ++wrong_parallel;
-    } else {
-      ++wrong_other;
-    }
-  }
-  // Wall initialisations: mixed tracks.
-  int walls_init = 0, walls_mixed = 0;
-  for (const auto& [id, v] : wall_init_votes) {
-    ++walls_init;
-    int total = 0, top = 0;
-    for (const auto& [c, n] : v) {
-      total += n;
-      top = std::max(top, n);
-    }
-    if (top < total) ++walls_mixed;
   }
   // Corner initialisations: the new segment's beam vs the known line's identity.
   int corners_init = 0, corners_adjacent_right = 0, corners_same_line = 0, corners_clutter = 0;
@@ -312,7 +242,7 @@ int Main(int argc, char** argv) {
                                                                 : -1;
     if (other < 0) {
       ++corners_same_line;
-    } else if (Adjacent(true_map, cls, c, other, true)) {
+    } else if (Adjacent(truth, cls, c, other, true)) {
       ++corners_adjacent_right;
     }
   }
@@ -344,8 +274,7 @@ int Main(int argc, char** argv) {
       }
       any_known = true;
       const int label = s.labels[static_cast<std::size_t>(d->sensor)];
-      const Key key = key_of(*d);
-      if (label < 0 || !identity.contains(key) || cls[label] != identity[key]) any_wrong = true;
+      if (!ident.Right(key_of(*d), label)) any_wrong = true;
     }
     bool new_wall = false;
     for (int id : s.new_ids) {
@@ -366,21 +295,23 @@ int Main(int argc, char** argv) {
               100.0 * metrics.slam->ate_rmse_m, 100.0 * metrics.odometry.ate_rmse_m,
               metrics.slam->mean_nees_pose, result.counters.walls_initialised,
               result.counters.corners_initialised);
-  if (metrics.confusion) {
-    std::printf("  final-geometry confusion: %d of %d known beams wrong\n",
-                metrics.confusion->feature_wrong,
-                metrics.confusion->feature_wrong + metrics.confusion->feature_correct);
-  }
+  // The counts metrics.json reports (the same scoring); the audit adds where they came from.
+  const slam::AssociationScore score =
+      slam::ScoreAssociation(result.decisions, scan_labels, truth, &result.map);
+  std::printf("  final-map geometry: %d of %d known beams on a true wall off their feature's "
+              "final line (feature_off_final_map)\n",
+              score.feature_off_final_map, score.feature_wrong + score.feature_correct);
   std::printf("  identity: %d of %d known beams wrong (%.1f %%): clutter %d adjacent %d "
               "parallel %d other %d; beyond extent %d (of %d known beyond)\n",
-              wrong, known, known ? 100.0 * wrong / known : 0.0, wrong_clutter, wrong_adjacent,
-              wrong_parallel, wrong_other, wrong_beyond, known_beyond);
+              wrong, known, known ? 100.0 * wrong / known : 0.0, score.clutter_as_feature,
+              score.feature_wrong_adjacent, score.feature_wrong_parallel, score.feature_wrong_other,
+              wrong_beyond, known_beyond);
   std::printf("  lines with > 20 %% wrong: %d of %d (%d wrong beams)\n", impure_lines,
               static_cast<int>(line_counts.size()), impure_beams);
   std::printf("  wall inits %d, from mixed tracks %d; corner inits %d: at a right vertex %d, "
               "one line %d, on clutter %d\n",
-              walls_init, walls_mixed, corners_init, corners_adjacent_right, corners_same_line,
-              corners_clutter);
+              score.wall_inits, score.wall_inits_mixed, corners_init, corners_adjacent_right,
+              corners_same_line, corners_clutter);
   std::printf("  wrong / known by minute:");
   for (int m = 0; m < 10; ++m) std::printf(" %d/%d", wrong_by_min[m], known_by_min[m]);
   std::printf("\n");
@@ -405,10 +336,9 @@ int Main(int argc, char** argv) {
         case Kind::kCornerA:
         case Kind::kCornerB: {
           const Key key = key_of(*d);
-          const bool ok = label >= 0 && identity.contains(key) && cls[label] == identity[key];
-          if (ok) continue;
+          if (ident.Right(key, label)) continue;
           std::snprintf(buf, sizeof buf, " WRONG s%d on %d%c(id %d) true %d;", d->sensor,
-                        d->feature_id, key.second ? 'B' : 'A',
+                        d->feature_id, key.segment ? 'B' : 'A',
                         identity.contains(key) ? identity[key] : -9, lc);
           break;
         }
@@ -433,10 +363,10 @@ int Main(int argc, char** argv) {
           if (identity.contains(key)) {
             const worlds::TrueWall& tw = true_map.walls[identity[key]];
             std::snprintf(buf, sizeof buf, " NEW %d%c id %d dir err %+.2f deg off %+.3f m;", id,
-                          key.second ? 'B' : 'A', identity[key],
+                          key.segment ? 'B' : 'A', identity[key],
                           RadToDeg(WrapAngle(l.wall(1) - tw.phi_rad)), l.wall(0) - tw.r_m);
           } else {
-            std::snprintf(buf, sizeof buf, " NEW %d%c (no beams);", id, key.second ? 'B' : 'A');
+            std::snprintf(buf, sizeof buf, " NEW %d%c (no beams);", id, key.segment ? 'B' : 'A');
           }
           what += buf;
         }
@@ -537,7 +467,7 @@ int Main(int argc, char** argv) {
       purity = static_cast<double>(top) / total;
     }
     const int label = scans[k].labels[static_cast<std::size_t>(d.sensor)];
-    const bool ok = label >= 0 && src_cls >= 0 && Adjacent(true_map, cls, cls[label], src_cls, true);
+    const bool ok = label >= 0 && src_cls >= 0 && Adjacent(truth, cls, cls[label], src_cls, true);
     ++corners_n;
     corners_ok += ok;
     if (confirmations < 5) {
@@ -566,8 +496,8 @@ int Main(int argc, char** argv) {
   }
   if (print_lines) {
     for (const auto& [key, kc] : line_counts) {
-      std::printf("    line %d%c identity %d: %d known, %d wrong\n", key.first,
-                  key.second ? 'B' : 'A', identity[key], kc.first, kc.second);
+      std::printf("    line %d%c identity %d: %d known, %d wrong\n", key.feature_id,
+                  key.segment ? 'B' : 'A', identity[key], kc.first, kc.second);
     }
   }
   return 0;

@@ -4,6 +4,7 @@ irslam_warnings(irslam_slam_synthetic)
 
 irslam_test(NAME slam_test
   SOURCES
+    association_evaluation_test.cc
     chi_square_test.cc
     contact_slip_test.cc
     corner_model_test.cc

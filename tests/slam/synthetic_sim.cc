@@ -64,6 +64,8 @@ TrueMapRef TrueMapOf(const SyntheticRoom& room) {
     // concave: A = outgoing (φ_c = its direction); convex: B = outgoing (φ_c = dir − π/2).
     c.phi_c_rad = c.concave ? EdgeDirection(room, next) : WrapAngle(EdgeDirection(room, next) - 0.5 * kPi);
     c.seen = true;
+    c.wall_in = i;
+    c.wall_out = next;
     map.corners.push_back(c);
   }
   return map;
