@@ -6,7 +6,9 @@ For each world and seed it runs `irslam run` with the given estimator (FEJ by de
 with oracle and once with scenario association, everything else equal, and prints one row
 per world: position ATE (scenario, oracle, dead reckoning), single-run pose ANEES, wall
 recall by length, line precision, phantom length, corners found / seen, corner type and
-orientation right, and on how many runs every bound of issue 10 holds. The README's
+orientation right, and on how many runs every bound of issue 10 holds; at the end, in scenario
+mode, the share of committed beams the association put on a line of another identity
+(metrics.json association_confusion) and the wall initialisations from mixed tracks. The README's
 apartment table comes from
 
     scripts/slam_table.py --worlds worlds/apartments --seeds 1-5
@@ -78,6 +80,7 @@ def row_of(metrics):
     seen_c = m.get("corners_seen", 0)
     matched_c = m.get("corners_matched", m.get("corners_found", 0))
     found_c = m.get("corners_found", 0)  # position, type and orientation right
+    a = s.get("association_confusion") or {}
     return {
         "ate_cm": 100 * s["ate_rmse_m"],
         "dr_cm": 100 * metrics["odometry"]["ate_rmse_m"],
@@ -93,6 +96,13 @@ def row_of(metrics):
         "corners_spurious": m.get("corners_spurious", 0),
         "nis": s.get("nis", {}).get("mean", float("nan")),
         "coverage": metrics.get("floor_coverage_fraction", float("nan")),
+        # Scenario association by identity (absent for the oracle); docs/estimator_extensions.md.
+        "assoc_committed": a.get("feature_correct", 0) + a.get("feature_wrong", 0)
+        + a.get("clutter_as_feature", 0),
+        "assoc_wrong": a.get("feature_wrong", 0) + a.get("clutter_as_feature", 0),
+        "assoc_off_final_map": a.get("feature_off_final_map", 0),
+        "wall_inits": a.get("wall_inits", 0),
+        "wall_inits_mixed": a.get("wall_inits_mixed", 0),
     }
 
 
@@ -230,6 +240,14 @@ def main():
           f"({100 * cf / cs if cs else float('nan'):.0f} %), type and orientation right "
           f"{cf}/{cm} matched ({100 * cf / cm if cm else float('nan'):.0f} %); NIS median "
           f"{med([r['nis'] for r in all_rows]):.2f}")
+    committed = sum(r["assoc_committed"] for r in all_rows)
+    if committed:
+        wrong = sum(r["assoc_wrong"] for r in all_rows)
+        print(f"association (by identity): {wrong}/{committed} committed beams wrong "
+              f"({100 * wrong / committed:.1f} %; off the final map "
+              f"{sum(r['assoc_off_final_map'] for r in all_rows)}); wall inits "
+              f"{sum(r['wall_inits'] for r in all_rows)}, from mixed tracks "
+              f"{sum(r['wall_inits_mixed'] for r in all_rows)}")
     print("runs meeting each bound: " +
           ", ".join(f"{k} {v}/{n}" for k, v in bound_counts.items()) +
           f"; all bounds {passes_all}/{n}")
