@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <future>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <regex>
 #include <set>
 #include <thread>
@@ -88,16 +90,27 @@ std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<st
   return a;
 }
 
-// A whole sweep's report, from the files just written: every figure is computed from the
-// same text a merge reads, so a merged sweep and a single-machine one agree byte for byte.
-void Report(const fs::path& dir, bool plots, const std::string& python, bool quiet,
-            int threads) {
-  const McShard whole = ReadShard(dir);
-  WriteReport(dir, whole);
-  if (plots) WritePlots(dir, python, threads);
-  if (!quiet) std::printf("%s", ReportLines(whole).c_str());
+// The files of a sweep (or of one shard: no report) and, for a whole sweep, its report and
+// plots. The report is computed from the shard in memory, visiting it as a merge visits the
+// shards it reads (McShard round-trips through its files exactly), so a merged sweep and a
+// single-machine one agree byte for byte. With two threads or more the shard's files and the
+// report are formatted at once, and the plot processes import matplotlib meanwhile.
+void WriteSweep(const fs::path& dir, const McShard& shard, bool report, bool plots,
+                const std::string& python, bool quiet, int threads) {
+  std::optional<PlotProcesses> plotters;
+  const bool overlap = threads >= 2;
+  if (report && plots && overlap) plotters.emplace(dir, python, threads);
+  std::future<void> shard_files =
+      std::async(overlap ? std::launch::async : std::launch::deferred, [&] { WriteShard(dir, shard); });
+  if (report) WriteReport(dir, shard);
+  shard_files.get();
+  if (!report) return;
+  if (plots) {
+    if (!plotters) plotters.emplace(dir, python, threads);
+    plotters->Draw();
+  }
+  if (!quiet) std::printf("%s", ReportLines(shard).c_str());
 }
-
 }  // namespace
 
 int McCommand(const McOptions& o) {
@@ -173,11 +186,9 @@ int McCommand(const McOptions& o) {
   shard.timing.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  WriteShard(dir, shard);
-  if (whole) {
-    Report(dir, o.plots, python, o.run.quiet,
-           o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()));
-  } else if (!o.run.quiet) {
+  WriteSweep(dir, shard, whole, o.plots, python, o.run.quiet,
+             o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()));
+  if (!whole && !o.run.quiet) {
     std::printf("mc shard %d/%d: %zu seeds x %zu estimators into %s; merge the %d shards with "
                 "irslam mc-merge\n",
                 shard_index, shard_count, shard.seeds.size(), estimators.size(),
@@ -197,8 +208,8 @@ int McMergeCommand(const McMergeOptions& o) {
                           ReportOutputs(merged.sweep.estimators, o.plots)),
                    o.overwrite);
   const std::string python = o.plots ? FindPlotPython() : "";
-  WriteShard(o.out_dir, merged);
-  Report(o.out_dir, o.plots, python, o.quiet, static_cast<int>(std::thread::hardware_concurrency()));
+  WriteSweep(o.out_dir, merged, /*report=*/true, o.plots, python, o.quiet,
+             static_cast<int>(std::thread::hardware_concurrency()));
   return 0;
 }
 

@@ -1,7 +1,11 @@
 #include "apps/mc_report.h"
 
+#include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -122,14 +126,20 @@ std::string ReadText(const fs::path& path) {
 // and a killed sweep leaves no file that looks complete.
 void WriteText(const fs::path& path, const std::string& text) { WriteOutputFile(path, text); }
 
-std::string RunsCsv(const std::vector<McRow>& rows) {
-  std::vector<std::string> columns;  // union, in order of first appearance
+// runs.csv's columns: the union of the rows' columns, in order of first appearance.
+std::vector<std::string> RunsColumns(const std::vector<McRow>& rows) {
+  std::vector<std::string> columns;
   std::set<std::string> known;
   for (const McRow& r : rows) {
     for (const auto& [column, value] : r.cells) {
       if (known.insert(column).second) columns.push_back(column);
     }
   }
+  return columns;
+}
+
+std::string RunsCsv(const std::vector<McRow>& rows) {
+  const std::vector<std::string> columns = RunsColumns(rows);
   std::string text = "estimator,seed";
   for (const std::string& c : columns) AddField(text, CsvField(c));
   text += "\n";
@@ -295,6 +305,9 @@ McRow MakeRow(const std::string& estimator, const RunMetrics& metrics) {
   row.estimator = estimator;
   row.seed = metrics.seed;
   Flatten("", ordered_json::parse(MetricsToJson(metrics)), row.cells);
+  // runs.csv cannot tell an empty text from no value: neither is kept, so that a row read
+  // back from runs.csv is this row.
+  std::erase_if(row.cells, [](const auto& cell) { return cell.second.empty(); });
   return row;
 }
 
@@ -498,6 +511,8 @@ void WriteReport(const fs::path& dir, const McShard& s) {
   }
   const std::int64_t runs = s.sweep.runs;
   const ordered_json config = ordered_json::parse(s.sweep.config_json);
+  std::map<std::string, std::size_t> column_rank;
+  for (const std::string& c : RunsColumns(s.rows)) column_rank.emplace(c, column_rank.size());
 
   ordered_json summary;
   summary["world"] = s.sweep.world_name;
@@ -526,12 +541,20 @@ void WriteReport(const fs::path& dir, const McShard& s) {
     o["anees_position"] = AneesJson(position);
     o["anees_heading"] = AneesJson(heading);
     // Every numeric column of runs.csv: mean, sample standard deviation, min, max, count.
+    // Each row's cells are visited in runs.csv's column order, as a row read back from it
+    // holds them, so the report of a sweep in memory and of its files read back agree.
     std::vector<std::string> columns;
     std::map<std::string, std::vector<double>> values;
     std::set<std::string> non_numeric;
     for (const McRow& r : s.rows) {
       if (r.estimator != e) continue;
-      for (const auto& [column, text] : r.cells) {
+      std::vector<const std::pair<std::string, std::string>*> cells;
+      for (const auto& cell : r.cells) cells.push_back(&cell);
+      std::stable_sort(cells.begin(), cells.end(), [&](const auto* a, const auto* b) {
+        return column_rank.at(a->first) < column_rank.at(b->first);
+      });
+      for (const auto* cell : cells) {
+        const auto& [column, text] = *cell;
         if (!values.count(column) && !non_numeric.count(column)) columns.push_back(column);
         const std::optional<double> v = ParseNumber(text);
         if (!v || !std::isfinite(*v)) {
@@ -626,36 +649,88 @@ std::string FindPlotPython() {
                    "; or pass --no-plots");
 }
 
-void WritePlots(const fs::path& dir, const std::string& python, int processes) {
-  // `python -c SCRIPT DIR PLOTS`: no shell, so nothing in the directory name is interpreted.
+PlotProcesses::PlotProcesses(const fs::path& dir, const std::string& python, int processes)
+    : python_(python) {
+  // `python -c SCRIPT --wait-for-go DIR PLOTS`: no shell, so nothing in the directory name is
+  // interpreted. Each child's standard input is the read end of its own pipe; both ends are
+  // close-on-exec here, so no child holds another's write end open.
   std::vector<std::string> groups = {"anees,errors,ate"};
   if (processes >= 2) groups = {"errors", "anees,ate"};  // about equal halves
-  std::vector<pid_t> pids;
-  std::string failure;
   for (const std::string& plots : groups) {
-    std::vector<std::string> args = {python, "-c", kMcPlotsScript, dir.string(), plots};
+    int fds[2];
+    if (pipe2(fds, O_CLOEXEC) != 0) {
+      failure_ = std::string("cannot make a pipe for the plots: ") + std::strerror(errno);
+      return;
+    }
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
+    std::vector<std::string> args = {python, "-c", kMcPlotsScript, "--wait-for-go", dir.string(), plots};
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     pid_t pid = -1;
-    const int rc = posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
+    const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    close(fds[0]);
     if (rc != 0) {
-      failure = "cannot start " + python + " for the plots: " + std::strerror(rc);
-      break;
+      close(fds[1]);
+      failure_ = "cannot start " + python + " for the plots: " + std::strerror(rc);
+      return;
     }
-    pids.push_back(pid);
+    children_.push_back({pid, fds[1]});
   }
-  bool ok = failure.empty();
-  for (const pid_t pid : pids) {
+}
+
+PlotProcesses::~PlotProcesses() {
+  for (Child& c : children_) {
+    if (c.go_fd >= 0) close(c.go_fd);  // without "go": the child leaves without drawing
+  }
+  Wait();
+}
+
+bool PlotProcesses::Wait() {
+  bool ok = true;
+  for (const Child& c : children_) {
     int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    while (waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
     }
     ok = ok && WIFEXITED(status) && WEXITSTATUS(status) == 0;
   }
-  if (!failure.empty()) throw std::runtime_error(failure);
-  if (!ok) {
-    throw std::runtime_error("drawing the plots with " + python + " (scripts/mc_plots.py) failed");
+  children_.clear();
+  return ok;
+}
+
+void PlotProcesses::Draw() {
+  // SIGPIPE blocked while writing, so a child that died already is an EPIPE (then its exit
+  // status says it failed), not the end of this process.
+  sigset_t pipe_set, old;
+  sigemptyset(&pipe_set);
+  sigaddset(&pipe_set, SIGPIPE);
+  pthread_sigmask(SIG_BLOCK, &pipe_set, &old);
+  bool pipe_broken = false;
+  for (Child& c : children_) {
+    ssize_t n;
+    while ((n = write(c.go_fd, "go\n", 3)) < 0 && errno == EINTR) {
+    }
+    pipe_broken = pipe_broken || n != 3;
+    close(c.go_fd);
+    c.go_fd = -1;
   }
+  if (pipe_broken) {
+    const timespec zero{0, 0};
+    sigtimedwait(&pipe_set, nullptr, &zero);  // the SIGPIPE raised, consumed
+  }
+  pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  const bool ok = Wait();
+  if (!failure_.empty()) throw std::runtime_error(failure_);
+  if (!ok) {
+    throw std::runtime_error("drawing the plots with " + python_ + " (scripts/mc_plots.py) failed");
+  }
+}
+
+void WritePlots(const fs::path& dir, const std::string& python, int processes) {
+  PlotProcesses(dir, python, processes).Draw();
 }
 
 }  // namespace irslam::app

@@ -83,10 +83,32 @@ void WriteReport(const std::filesystem::path& dir, const McShard& sweep);
 // One line per estimator for the terminal.
 std::string ReportLines(const McShard& sweep);
 
-// Draws anees.png, errors_<estimator>.png and ate_boxplot.png from the report's CSVs with
-// matplotlib (scripts/mc_plots.py, built into the program). `python` from FindPlotPython.
+// The processes that draw anees.png, errors_<estimator>.png and ate_boxplot.png from the
+// report's CSVs with matplotlib (scripts/mc_plots.py, built into the program; `python` from
+// FindPlotPython). They start at once and import matplotlib (about 0.6 s each) while the
+// caller writes the CSVs, then wait: Draw() tells them the files are complete, waits for
+// them and throws when one failed. Destroyed without Draw(), they leave without drawing.
 // With `processes` ≥ 2 the plots are split between two Python processes that run at once
 // (the same bytes: each figure is drawn on its own): the plots are the serial end of a sweep.
+class PlotProcesses {
+ public:
+  PlotProcesses(const std::filesystem::path& dir, const std::string& python, int processes);
+  ~PlotProcesses();
+  PlotProcesses(const PlotProcesses&) = delete;
+  PlotProcesses& operator=(const PlotProcesses&) = delete;
+  void Draw();
+
+ private:
+  struct Child {
+    int pid;
+    int go_fd;  // write end of the child's standard input; −1 once closed
+  };
+  bool Wait();  // reaps every child; true when all exited with status 0
+  std::string python_;
+  std::string failure_;  // a child that could not be started
+  std::vector<Child> children_;
+};
+// PlotProcesses(dir, python, processes).Draw(), for CSVs that are already complete.
 void WritePlots(const std::filesystem::path& dir, const std::string& python, int processes = 1);
 // The Python interpreter that has matplotlib: $IRSLAM_PYTHON, else python3 on PATH, else
 // /usr/bin/python3 (Debian's, where python3-matplotlib installs). Throws UsageError saying

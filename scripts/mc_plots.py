@@ -4,7 +4,10 @@
     python3 scripts/mc_plots.py OUT_DIR [PLOTS]   # OUT_DIR of irslam mc or irslam mc-merge
 
 PLOTS: a comma-separated subset of anees,errors,ate (default: all; irslam mc draws them in two
-processes at once when it has two threads or more).
+processes at once when it has two threads or more). With --wait-for-go first, the script
+imports matplotlib and then waits until standard input says "go" (and leaves without drawing
+when it closes without): irslam mc starts it while it still writes the CSVs, so that Python's
+start-up overlaps the writing.
 
 irslam mc runs this itself (the program carries a copy); run it by hand to redraw the plots.
 Writes into OUT_DIR:
@@ -22,6 +25,7 @@ import os
 import sys
 
 import matplotlib
+import numpy
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -46,19 +50,40 @@ def by_estimator(rows):
     return out
 
 
+def read_series(path):
+    """nees.csv or errors.csv as {estimator: {column: numpy array}}, estimators in file order.
+
+    irslam writes these two files with an unquoted estimator name first and numbers ("nan",
+    "inf" included) in every other field, so numpy parses each estimator's block at once:
+    the same doubles as float() of each field, a tenth of the time of csv.DictReader.
+    """
+    with open(path) as f:
+        header = f.readline().rstrip("\n").split(",")
+        blocks = {}
+        for line in f:
+            estimator, numbers = line.split(",", 1)
+            blocks.setdefault(estimator, []).append(numbers)
+    out = {}
+    for estimator, lines in blocks.items():
+        table = numpy.loadtxt(lines, delimiter=",", ndmin=2, dtype=numpy.float64)
+        if table.shape[1] != len(header) - 1:
+            sys.exit("mc_plots.py: %s: expected %d fields per line" % (path, len(header)))
+        out[estimator] = {name: table[:, i] for i, name in enumerate(header[1:])}
+    return out
+
+
 def plot_anees(out_dir, summary, nees):
     parts = [("pose", "pose (3 DOF)"), ("position", "position (2 DOF)"), ("heading", "heading (1 DOF)")]
     fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
-    series = by_estimator(nees)
     for ax, (part, title) in zip(axes, parts):
         lower = upper = None
         finite = []
-        for i, (est, rows) in enumerate(series.items()):
-            t = [number(r["time_s"]) for r in rows]
-            a = [number(r["anees_" + part]) for r in rows]
-            finite += [v for v in a if math.isfinite(v)]
-            ax.plot(t, a, lw=0.8, color=COLOURS.get(est), alpha=1.0 if i == 0 else 0.75, label=est)
-            lower, upper = number(rows[0][part + "_band_lower"]), number(rows[0][part + "_band_upper"])
+        for i, (est, columns) in enumerate(nees.items()):
+            a = columns["anees_" + part]
+            finite += a[numpy.isfinite(a)].tolist()
+            ax.plot(columns["time_s"], a, lw=0.8, color=COLOURS.get(est), alpha=1.0 if i == 0 else 0.75,
+                    label=est)
+            lower, upper = float(columns[part + "_band_lower"][0]), float(columns[part + "_band_upper"][0])
         ax.axhspan(lower, upper, color="0.6", alpha=0.3, lw=0,
                    label="95 %% band [%.2f, %.2f]" % (lower, upper))
         # The first steps after the exactly known start have nearly singular covariances and
@@ -88,26 +113,26 @@ def plot_anees(out_dir, summary, nees):
 def plot_errors(out_dir, summary, errors):
     scale = {"x": (100.0, "x error (cm)"), "y": (100.0, "y error (cm)"), "theta": (180.0 / math.pi, "heading error (deg)")}
     units = {"x": "m", "y": "m", "theta": "rad"}
-    for est, rows in by_estimator(errors).items():
-        t = [number(r["time_s"]) for r in rows]
+    for est, columns in errors.items():
+        t = columns["time_s"]
         fig, axes = plt.subplots(2, 3, figsize=(11, 6), sharex=True)
         for col, q in enumerate(["x", "y", "theta"]):
             k, label = scale[q]
             u = units[q]
-            e = [k * number(r["first_err_%s_%s" % (q, u)]) for r in rows]
-            s = [3 * k * number(r["first_sigma_%s_%s" % (q, u)]) for r in rows]
+            e = k * columns["first_err_%s_%s" % (q, u)]
+            s = 3 * k * columns["first_sigma_%s_%s" % (q, u)]
             ax = axes[0][col]
-            ax.fill_between(t, [-v for v in s], s, color="0.75", lw=0, label="±3σ")
+            ax.fill_between(t, -s, s, color="0.75", lw=0, label="±3σ")
             ax.plot(t, e, lw=0.8, color=COLOURS.get(est), label="error")
             ax.set_ylabel(label)
             ax.grid(True, lw=0.3)
             ax.set_title("seed %d" % summary["errors_first_run_seed"], fontsize=9)
             ax.legend(loc="upper left", fontsize=7)
             ax = axes[1][col]
-            ax.plot(t, [k * number(r["rmse_%s_%s" % (q, u)]) for r in rows], lw=0.8,
-                    color=COLOURS.get(est), label="RMS error")
-            ax.plot(t, [k * number(r["sigma_%s_%s" % (q, u)]) for r in rows], lw=0.8, ls="--",
-                    color="k", label="RMS σ")
+            ax.plot(t, k * columns["rmse_%s_%s" % (q, u)], lw=0.8, color=COLOURS.get(est),
+                    label="RMS error")
+            ax.plot(t, k * columns["sigma_%s_%s" % (q, u)], lw=0.8, ls="--", color="k",
+                    label="RMS σ")
             ax.set_ylabel("RMS " + label)
             ax.set_title("%d runs" % summary["runs"], fontsize=9)
             ax.grid(True, lw=0.3)
@@ -145,23 +170,29 @@ def plot_ate(out_dir, summary, runs):
     plt.close(fig)
 
 
-PLOTS = {"anees": (plot_anees, "nees.csv"), "errors": (plot_errors, "errors.csv"),
-         "ate": (plot_ate, "runs.csv")}
+PLOTS = {"anees": (plot_anees, "nees.csv", read_series), "errors": (plot_errors, "errors.csv", read_series),
+         "ate": (plot_ate, "runs.csv", read_rows)}
 
 
 def main():
-    if len(sys.argv) not in (2, 3):
-        sys.exit("usage: mc_plots.py OUT_DIR [PLOTS]")
-    out_dir = sys.argv[1]
-    names = sys.argv[2].split(",") if len(sys.argv) == 3 else ["anees", "errors", "ate"]
+    args = sys.argv[1:]
+    wait = bool(args) and args[0] == "--wait-for-go"
+    if wait:
+        args = args[1:]
+    if len(args) not in (1, 2):
+        sys.exit("usage: mc_plots.py [--wait-for-go] OUT_DIR [PLOTS]")
+    out_dir = args[0]
+    names = args[1].split(",") if len(args) == 2 else ["anees", "errors", "ate"]
     unknown = [n for n in names if n not in PLOTS]
     if unknown:
         sys.exit("mc_plots.py: unknown plot %s, expected some of anees,errors,ate" % unknown[0])
+    if wait and sys.stdin.buffer.read() != b"go\n":
+        return  # irslam gave up before its CSVs were complete: nothing to draw
     with open(os.path.join(out_dir, "summary.json")) as f:
         summary = json.load(f)
     for name in names:
-        plot, csv_name = PLOTS[name]
-        plot(out_dir, summary, read_rows(os.path.join(out_dir, csv_name)))
+        plot, csv_name, read = PLOTS[name]
+        plot(out_dir, summary, read(os.path.join(out_dir, csv_name)))
 
 
 if __name__ == "__main__":

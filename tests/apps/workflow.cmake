@@ -4,6 +4,7 @@ irslam_test(NAME apps_workflow_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/tum_trajectory_test.cc
           ${CMAKE_CURRENT_LIST_DIR}/mc_sums_test.cc
           ${CMAKE_CURRENT_LIST_DIR}/mc_command_test.cc
+          ${CMAKE_CURRENT_LIST_DIR}/mc_report_test.cc
           ${CMAKE_CURRENT_LIST_DIR}/cli_hints_test.cc
           ${CMAKE_CURRENT_LIST_DIR}/reproducibility_test.cc
           ${CMAKE_CURRENT_LIST_DIR}/run_config_io_test.cc
