@@ -52,9 +52,11 @@ double ThreadCpuSeconds() {
 // iteration), in simulated seconds per CPU second of the loop's thread (less noisy than wall
 // time on a shared machine). Counters: each world's factor and `worst_over_rectangle`, the
 // smallest apartment/rectangle ratio (issue 14 wants ≥ 0.5, and ≥ 1500× for scenario).
-// `filter`: "dense" | "compressed" (slam/ekf_slam.h; the same estimate).
+// `filter`: "dense" | "compressed" (slam/ekf_slam.h; the same estimate). `controller`:
+// "wall-follow" (the library's RunConfig default, as the figures before issue 11 were
+// measured) or "vacuum" (the default of `irslam run`, what a user's run costs).
 void BM_ApartmentsOverRectangle(benchmark::State& state, std::string association,
-                                std::string filter) {
+                                std::string filter, std::string controller) {
   const std::vector<std::string> names = {"rectangle", "apartments/r2v_07343bab_complex",
                                           "apartments/r2v_04427c4f_complex",
                                           "apartments/r2v_01d1a3c5_typical"};
@@ -67,6 +69,7 @@ void BM_ApartmentsOverRectangle(benchmark::State& state, std::string association
   config.estimator = irslam::app::EstimatorKind::kFej;
   config.association = irslam::app::ParseAssociationKind(association);
   config.compressed_filter.enabled = filter == "compressed";
+  config.controller.kind = controller;
   std::vector<double> cpu_s(names.size(), 0.0);
   for (auto _ : state) {
     for (std::size_t k = 0; k < worlds.size(); ++k) {
@@ -86,32 +89,41 @@ void BM_ApartmentsOverRectangle(benchmark::State& state, std::string association
   }
   state.counters["worst_over_rectangle"] = worst;
 }
-BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, oracle_dense, std::string("oracle"), std::string("dense"))
+BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, oracle_dense, std::string("oracle"), std::string("dense"),
+                  std::string("wall-follow"))
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, oracle_compressed, std::string("oracle"),
-                  std::string("compressed"))
+                  std::string("compressed"), std::string("wall-follow"))
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
-BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, scenario_dense, std::string("scenario"), std::string("dense"))
+BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, scenario_dense, std::string("scenario"), std::string("dense"),
+                  std::string("wall-follow"))
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, scenario_compressed, std::string("scenario"),
-                  std::string("compressed"))
+                  std::string("compressed"), std::string("wall-follow"))
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, oracle_dense_vacuum, std::string("oracle"),
+                  std::string("dense"), std::string("vacuum"))
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, scenario_dense_vacuum, std::string("scenario"),
+                  std::string("dense"), std::string("vacuum"))
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
-// Issue 14: `irslam mc` with 1 and with 2 threads on the same 20 runs (rectangle, fej, 120 s
-// each), one after the other in each iteration; wall time (what the user waits for).
-// `speedup` = time with 1 thread / time with 2 (issue 14 wants ≥ 1.8 on the two cores; it can
-// only reach that when nothing else runs on them: quote the load).
-void BM_McSpeedup(benchmark::State& state) {
+// Issue 14: `irslam mc` with 1 and with 2 threads on the same 20 runs (rectangle, fej, the
+// README's 300 s each), one after the other in each iteration; wall time of the whole command
+// (what the user waits for), with and without its plots. `speedup` = time with 1 thread /
+// time with 2 (issue 14 wants ≥ 1.8 on the two cores; it can only reach that when nothing
+// else runs on them: quote the load).
+void BM_McSpeedup(benchmark::State& state, bool plots) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "irslam_mc_bench";
   irslam::app::McOptions o;
   o.run.world_path = std::string(IRSLAM_SOURCE_DIR) + "/worlds/rectangle.json";
-  o.run.config.duration_s = 120.0;
+  o.run.config.duration_s = 300.0;
   o.run.config.estimator = irslam::app::EstimatorKind::kFej;
   o.run.overwrite = true;
   o.run.quiet = true;
   o.runs = 20;
   o.estimators = {"fej"};
-  o.plots = false;
+  o.plots = plots;
   double wall[2] = {0.0, 0.0};
   for (auto _ : state) {
     for (int t = 1; t <= 2; ++t) {
@@ -128,7 +140,8 @@ void BM_McSpeedup(benchmark::State& state) {
   state.counters["speedup"] = wall[0] / wall[1];
   std::filesystem::remove_all(dir);
 }
-BENCHMARK(BM_McSpeedup)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_McSpeedup, no_plots, false)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_McSpeedup, plots, true)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 
