@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/angle.h"
+#include "core/number_text.h"
 #include "slam/chi_square.h"
 
 namespace irslam::app {
@@ -60,13 +61,11 @@ ordered_json CovarianceJson(const Eigen::Matrix3d& P, int dim) {
 }
 
 void AppendNumber(std::string& line, double v) {
-  char buf[40];
   if (std::isnan(v)) {
     line += "nan";
     return;
   }
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  line += buf;
+  AppendFixed(line, v, 6);
 }
 
 }  // namespace
@@ -215,9 +214,7 @@ void TrajectoryCsvWriter::Add(const StepRecord& s) {
     line += ',';
   }
   for (double v : s.estimate_cov) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.6e", v);
-    line += buf;
+    AppendScientific(line, v, 6);
     line += ',';
   }
   line += std::to_string(s.ticks_left) + ',' + std::to_string(s.ticks_right) + ',' +

@@ -1,6 +1,7 @@
 #include "apps/tum_trajectory.h"
 
 #include "apps/output_guard.h"
+#include "core/number_text.h"
 
 #include <cmath>
 #include <cstdio>
@@ -13,10 +14,17 @@ std::string TumRow(double time_s, const Pose2& pose) {
   // A yaw θ about z is the quaternion (qx, qy, qz, qw) = (0, 0, sin θ/2, cos θ/2); with θ in
   // (−π, π] the scalar part qw is ≥ 0, the usual hemisphere.
   const double half = 0.5 * pose.theta_rad;
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%.6f %.6f %.6f 0 0 0 %.9f %.9f", time_s, pose.x, pose.y,
-                std::sin(half), std::cos(half));
-  return buf;
+  std::string row;
+  AppendFixed(row, time_s, 6);  // "%.6f %.6f %.6f 0 0 0 %.9f %.9f"
+  row += ' ';
+  AppendFixed(row, pose.x, 6);
+  row += ' ';
+  AppendFixed(row, pose.y, 6);
+  row += " 0 0 0 ";
+  AppendFixed(row, std::sin(half), 9);
+  row += ' ';
+  AppendFixed(row, std::cos(half), 9);
+  return row;
 }
 
 struct TumWriter::Track {
