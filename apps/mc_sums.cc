@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cinttypes>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <limits>
 #include <sstream>
@@ -84,9 +85,16 @@ double ExactSum::value() const {
 }
 
 std::string ExactSum::ToText() const {
+  // printf's "%" PRIx64 ":%016" PRIx64, by std::to_chars (mc formats 9 sums a step).
   char buf[48];
-  std::snprintf(buf, sizeof buf, "%" PRIx64 ":%016" PRIx64, int_, frac_);
-  return buf;
+  char* p = std::to_chars(buf, buf + 20, int_, 16).ptr;
+  *p++ = ':';
+  char frac[16];
+  const char* end = std::to_chars(frac, frac + sizeof frac, frac_, 16).ptr;
+  const std::size_t digits = static_cast<std::size_t>(end - frac);
+  std::memset(p, '0', 16 - digits);
+  std::memcpy(p + 16 - digits, frac, digits);
+  return std::string(buf, p + 16);
 }
 
 std::optional<ExactSum> ExactSum::FromText(std::string_view text) {

@@ -51,6 +51,28 @@ TEST(ExactSumTest, HoldsHalvesExactlyAndReadsBackItsText) {
   EXPECT_FALSE(ExactSum::FromText("x:c000000000000000").has_value());
 }
 
+// The fraction keeps its 16 hex digits with leading zeros; the integer part has none.
+TEST(ExactSumTest, TextPadsTheFractionAndNotTheIntegerPart) {
+  ExactSum zero;
+  EXPECT_EQ(zero.ToText(), "0:0000000000000000");
+  ExactSum tiny;
+  tiny.Add(std::ldexp(1.0, -60));  // 2⁻⁶⁰ = 0x10 · 2⁻⁶⁴
+  EXPECT_EQ(tiny.ToText(), "0:0000000000000010");
+  ExactSum big;
+  big.Add(std::ldexp(1.0, 39));  // below kMaxTerm = 2⁴⁰
+  big.Add(std::ldexp(3.0, -64));
+  EXPECT_EQ(big.ToText(), "8000000000:0000000000000003");
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1e6);
+  for (int i = 0; i < 1000; ++i) {
+    ExactSum s;
+    for (int k = 0; k < 5; ++k) s.Add(u(rng));
+    const std::string text = s.ToText();
+    EXPECT_EQ(text.size() - text.find(':'), 17u) << text;
+    EXPECT_EQ(ExactSum::FromText(text), s) << text;
+  }
+}
+
 TEST(ExactSumTest, RefusesNegativeNonFiniteAndTooLargeTerms) {
   ExactSum s;
   EXPECT_FALSE(s.Add(-1e-9));
