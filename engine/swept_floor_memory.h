@@ -12,7 +12,11 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
+#include <optional>
+#include <unordered_map>
 #include <unordered_set>
+#include <vector>
 
 #include "core/vec2.h"
 
@@ -38,6 +42,28 @@ class SweptFloorMemory {
   double UnsweptFractionAlong(Vec2 from, double heading_rad, double start_m, double length_m) const;
   // Everything swept so far, m².
   double total_m2() const { return static_cast<double>(cells_.size()) * cell_m_ * cell_m_; }
+  // Whether the body's centre has been in the cell of `p` (floor the robot certainly drove).
+  bool Visited(Vec2 p) const;
+
+  // The way to the nearest frontier: the boundary between floor the centre has driven and
+  // floor nobody has swept nor sensed anything on. Searched (Dijkstra, 8-neighbour) over
+  // the cells the centre has visited — floor it drove on, so free up to the odometry's drift
+  // — except cells where an obstacle has been sensed since (a bump on the way: the memory
+  // is off there), with cells beside a sensed obstacle costing more, from the visited cell nearest
+  // `from`. A visited cell c is at a frontier in direction u when the disc of
+  // `kFrontierProbe_m` around c + `kFrontierReach_m`·u holds mostly unswept cells and no
+  // obstacle, and no obstacle lies between c and it. `excluded(goal)` turns a goal down
+  // (frontiers tried already). nullopt: no frontier within `max_cost_m` of path.
+  struct FrontierPath {
+    std::vector<Vec2> waypoints;  // cell centres from the start's cell to the goal cell
+    Vec2 goal;
+    double heading_rad{0.0};      // towards the unswept floor at the goal
+    double length_m{0.0};
+  };
+  static constexpr double kFrontierReach_m = 0.30;
+  static constexpr double kFrontierProbe_m = 0.16;
+  std::optional<FrontierPath> PathToFrontier(Vec2 from, const std::function<bool(Vec2)>& excluded,
+                                             double max_cost_m) const;
 
  private:
   std::uint64_t Key(std::int64_t ix, std::int64_t iy) const;
@@ -45,9 +71,12 @@ class SweptFloorMemory {
   double cell_m_;
   double footprint_m_;  // radius within which a cell centre counts as swept
   std::uint64_t KeyOf(Vec2 p) const;
+  bool FrontierAt(std::int64_t ix, std::int64_t iy, double heading_rad) const;
+  bool NearObstacle(std::int64_t ix, std::int64_t iy) const;
 
   std::unordered_set<std::uint64_t> cells_;
   std::unordered_set<std::uint64_t> obstacles_;
+  std::unordered_set<std::uint64_t> visited_;  // cells the centre has been in
   struct Gain {
     double time_s;
     double area_m2;

@@ -38,5 +38,57 @@ TEST(SweptFloorMemoryTest, UnsweptFractionLooksAlongARay) {
   EXPECT_NEAR(half, 0.5, 0.1);
 }
 
+// A 2 m × 1 m room swept row by row (rows 0.1 m apart, centre at y ∈ [0.2, 0.8]), walls
+// sensed all round; `open_east` leaves the east wall out over y ∈ [0.2, 0.8] (a doorway onto
+// floor never swept).
+SweptFloorMemory SweptRoom(bool open_east) {
+  SweptFloorMemory memory(0.17, 0.10);
+  double t = 0.0;
+  for (int row = 0; row <= 6; ++row) {
+    const double y = 0.2 + 0.1 * row;
+    for (int k = 0; k <= 160; ++k) memory.Sweep(t += 0.05, {0.2 + 0.01 * k, y});
+  }
+  for (int k = 0; k <= 40; ++k) {
+    const double x = -0.1 + 0.055 * k;
+    memory.MarkObstacle({x, -0.05});
+    memory.MarkObstacle({x, 1.05});
+  }
+  for (int k = 0; k <= 22; ++k) {
+    const double y = -0.05 + 0.05 * k;
+    memory.MarkObstacle({-0.05, y});
+    if (!open_east || y < 0.1 || y > 0.9) memory.MarkObstacle({2.15, y});
+  }
+  return memory;
+}
+
+TEST(SweptFloorMemoryTest, PathToFrontierLeadsOverDrivenFloorToTheUnsweptDoorway) {
+  const SweptFloorMemory memory = SweptRoom(/*open_east=*/true);
+  const auto path = memory.PathToFrontier({0.2, 0.5}, nullptr, 50.0);
+  ASSERT_TRUE(path.has_value());
+  // The only unswept floor the walls leave open lies east of x = 2.15: the goal is a driven
+  // cell at the east end, facing east (within the 22.5° of the search's directions).
+  EXPECT_GT(path->goal.x, 1.6);
+  EXPECT_LT(path->goal.x, 1.9 + 1e-9);
+  EXPECT_LT(std::abs(WrapAngle(path->heading_rad)), DegToRad(50.0));
+  EXPECT_TRUE(memory.Visited(path->goal));
+  // Over driven cells, each step one cell (≤ 0.1·√2), about as long as the straight line.
+  ASSERT_FALSE(path->waypoints.empty());
+  EXPECT_TRUE(memory.Visited(path->waypoints.front()));
+  for (std::size_t k = 1; k < path->waypoints.size(); ++k) {
+    EXPECT_TRUE(memory.Visited(path->waypoints[k]));
+    EXPECT_LE(Distance(path->waypoints[k], path->waypoints[k - 1]), 0.1 * std::sqrt(2.0) + 1e-9);
+  }
+  EXPECT_GT(path->length_m, 1.3);
+  EXPECT_LT(path->length_m, 2.5);
+}
+
+TEST(SweptFloorMemoryTest, NoFrontierInAClosedSweptRoomOrWhenTheDoorwayIsExcluded) {
+  EXPECT_FALSE(SweptRoom(/*open_east=*/false).PathToFrontier({0.2, 0.5}, nullptr, 50.0).has_value());
+  const SweptFloorMemory open = SweptRoom(/*open_east=*/true);
+  EXPECT_FALSE(open.PathToFrontier({0.2, 0.5}, [](Vec2 goal) { return goal.x > 1.5; }, 50.0).has_value());
+  // A search bounded below the way's length finds nothing either.
+  EXPECT_FALSE(open.PathToFrontier({0.2, 0.5}, nullptr, 1.0).has_value());
+}
+
 }  // namespace
 }  // namespace irslam::engine
