@@ -11,28 +11,31 @@ int CalibrateOdometryCommand(const CalibrateOptions& o) {
   std::vector<CalibrationWindowError> windows;
   for (const std::string& path : o.world_paths) {
     const worlds::World world = worlds::LoadWorld(path);
-    std::uint64_t seed = o.seed;
-    for (double speed : o.speeds) {
-      for (int i = 0; i < o.runs; ++i) {
-        RunConfig config;
-        config.seed = seed++;
-        config.duration_s = o.duration_s;
-        config.controller.speed_m_s = speed;
-        config.wheel_radius_tolerance_rel = o.wheel_tolerance;
-        CheckRunnable(world, config);
-        // Streamed: each step's 32 bytes of counts and errors, never the steps themselves.
-        OdometryIntervals intervals(world.robot);
-        Run(world, config, [&](const StepView& view) { intervals.Add(view.step); }, {}, {},
-            StepStorage::kStream);
-        const auto w = intervals.WindowErrors(o.window_s, o.remove_wheel_bias);
-        windows.insert(windows.end(), w.begin(), w.end());
+    for (const std::string& controller : o.controllers) {
+      std::uint64_t seed = o.seed;
+      for (double speed : o.speeds) {
+        for (int i = 0; i < o.runs; ++i) {
+          RunConfig config;
+          config.seed = seed++;
+          config.duration_s = o.duration_s;
+          config.controller.kind = controller;
+          config.controller.speed_m_s = speed;
+          config.wheel_radius_tolerance_rel = o.wheel_tolerance;
+          CheckRunnable(world, config);
+          // Streamed: each step's 32 bytes of counts and errors, never the steps themselves.
+          OdometryIntervals intervals(world.robot, o.skip_contact);
+          Run(world, config, [&](const StepView& view) { intervals.Add(view.step); }, {}, {},
+              StepStorage::kStream);
+          const auto w = intervals.WindowErrors(o.window_s, o.remove_wheel_bias);
+          windows.insert(windows.end(), w.begin(), w.end());
+        }
       }
     }
   }
-  const OdometryCalibration cal = FitOdometryNoise(windows);
-  std::printf("{\n  \"a_u\": %.4f,\n  \"b_u\": %.4f,\n  \"correlation\": %.3f,\n  \"windows\": %d,\n  \"window_s\": %.3f,\n"
+  const OdometryCalibration cal = FitOdometryNoise(windows, o.fit_turn);
+  std::printf("{\n  \"a_u\": %.4f,\n  \"b_u\": %.4f,\n  \"c_u\": %.4f,\n  \"correlation\": %.3f,\n  \"windows\": %d,\n  \"window_s\": %.3f,\n"
               "  \"mean_log_likelihood\": %.4f,\n  \"mean_normalised_error\": %.4f\n}\n",
-              cal.noise.a_u, cal.noise.b_u, cal.noise.correlation, cal.windows, o.window_s, cal.mean_log_likelihood,
+              cal.noise.a_u, cal.noise.b_u, cal.noise.c_u, cal.noise.correlation, cal.windows, o.window_s, cal.mean_log_likelihood,
               cal.mean_normalised_error);
   return 0;
 }

@@ -95,10 +95,12 @@ void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
   BindFlag(sub, o, "--model-spot", [](RunConfig& c) -> bool& { return c.model_spot; },
            "The estimator models the IR spot (nearest of its fan of rays) instead of one ray");
   sub->add_option("--odometry-noise", o.odometry_noise,
-                  "Estimator odometry noise a_u,b_u (sigma_u = a_u*|u| + b_u counts); default: calibrated")
-      ->expected(2)->delimiter(',')
+                  "Estimator odometry noise a_u,b_u[,c_u] (sigma_u = a_u*|u| + c_u*|u_R - u_L|/2 + b_u counts; "
+                  "wheels uncorrelated); default: calibrated")
+      ->expected(2, 3)->delimiter(',')
       ->check(NumberIn(kOdometryNoiseABounds).application_index(0))
-      ->check(NumberIn(kOdometryNoiseBBounds).application_index(1));
+      ->check(NumberIn(kOdometryNoiseBBounds).application_index(1))
+      ->check(NumberIn(kOdometryNoiseABounds).application_index(2));
   sub->add_option("--out", o.out_dir, "Output directory")->capture_default_str();
   sub->add_flag("--overwrite", o.overwrite, "Replace outputs that already exist");
   sub->add_flag("-q,--quiet", o.quiet, "No progress bar and no summary line");
@@ -207,6 +209,13 @@ void RegisterCommands(CLI::App& cli, CommandSet& c) {
       ->check(NumberIn(kWheelToleranceBounds))->capture_default_str();
   cal->add_flag("--remove-wheel-bias", c.calibrate.remove_wheel_bias,
                 "Take each run's wheel-radius error out first: the noise for --estimate-wheels");
+  cal->add_option("--controllers", c.calibrate.controllers,
+                  "Driving to fit the noise to, each in every world")
+      ->delimiter(',')->check(CLI::IsMember({"wall-follow", "vacuum", "bounce"}))->capture_default_str();
+  cal->add_flag("--skip-contact", c.calibrate.skip_contact,
+                "Leave out intervals with the bumper pressed (the estimator's contact slip model covers them)");
+  cal->add_flag("--fit-turn", c.calibrate.fit_turn,
+                "Also fit a per-turn term: sigma_u = a_u*|u| + c_u*|u_R - u_L|/2 + b_u");
   cal->callback([&c] { c.chosen = [&c] { return CalibrateOdometryCommand(c.calibrate); }; });
 
   CLI::App* cov = cli.add_subcommand("coverage",

@@ -22,7 +22,7 @@ struct RunOptions {
   std::string config_path;            // --config: a config.json written by a run
   std::vector<std::string> settings;  // --set KEY=VALUE, config.json's keys dotted
   std::string script_path;            // --script for --controller script
-  std::vector<double> odometry_noise;  // --odometry-noise a_u,b_u; empty ⇒ calibrated
+  std::vector<double> odometry_noise;  // --odometry-noise a_u,b_u[,c_u]; empty ⇒ calibrated
   RunConfig config;
   // Each run flag with the copy of its value, so that flags given override --config.
   struct Binding {
@@ -127,6 +127,9 @@ struct CalibrateOptions {
   std::vector<double> speeds{0.1, 0.2, 0.3};  // cruise speeds driven: |u| must vary for a_u vs b_u
   double wheel_tolerance{0.001};
   bool remove_wheel_bias{false};  // fit the white part only (for --estimate-wheels)
+  std::vector<std::string> controllers{"wall-follow"};  // the driving the noise is fitted to, each
+  bool fit_turn{false};
+  bool skip_contact{false};  // leave out intervals with the bumper pressed (contact slip models them)  // fit the per-turn term c_u as well (σ_u = a_u|u| + c_u t + b_u)
 };
 
 int RunCommand(const RunOptions& options);

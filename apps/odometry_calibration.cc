@@ -9,11 +9,13 @@
 
 namespace irslam::app {
 
-OdometryIntervals::OdometryIntervals(const worlds::RobotDef& robot)
-    : robot_(robot), counts_per_m_(robot.encoder_counts_per_rev / (2.0 * kPi * robot.wheel_radius_m)) {}
+OdometryIntervals::OdometryIntervals(const worlds::RobotDef& robot, bool skip_contact)
+    : robot_(robot),
+      counts_per_m_(robot.encoder_counts_per_rev / (2.0 * kPi * robot.wheel_radius_m)),
+      skip_contact_(skip_contact) {}
 
 void OdometryIntervals::Add(const StepRecord& s) {
-  if (!started_) {
+  if (!started_ || (skip_contact_ && s.bumper)) {
     started_ = true;
     previous_ = s.truth;
     return;
@@ -68,11 +70,24 @@ std::vector<CalibrationWindowError> OdometryIntervals::WindowErrors(double windo
   std::vector<CalibrationWindowError> out;
   CalibrationWindowError window[2];
   for (std::size_t i = 0; i < u.size(); ++i) {
+    const double turn = 0.5 * std::abs(u[i][1] - u[i][0]);
+    const double ul = std::abs(u[i][0]), ur = std::abs(u[i][1]);
+    const double sign = (u[i][0] * u[i][1] > 0.0) ? 1.0 : (u[i][0] * u[i][1] < 0.0 ? -1.0 : 0.0);
     for (int w = 0; w < 2; ++w) {
-      window[w].error_counts += e[i][w];
-      window[w].sum_abs_u += std::abs(u[i][w]);
-      window[w].sum_u2 += u[i][w] * u[i][w];
-      ++window[w].intervals;
+      CalibrationWindowError& x = window[w];
+      x.error_counts += e[i][w];
+      x.sum_abs_u += std::abs(u[i][w]);
+      x.sum_u2 += u[i][w] * u[i][w];
+      x.sum_turn += turn;
+      x.sum_turn2 += turn * turn;
+      x.sum_abs_u_turn += std::abs(u[i][w]) * turn;
+      x.pair_uu += sign * ul * ur;
+      x.pair_ut += sign * turn * (ul + ur);
+      x.pair_u += sign * (ul + ur);
+      x.pair_t2 += sign * turn * turn;
+      x.pair_t += sign * turn;
+      x.pair_n += sign;
+      ++x.intervals;
     }
     if (window[0].intervals == per_window) {
       out.push_back(window[0]);
@@ -85,12 +100,12 @@ std::vector<CalibrationWindowError> OdometryIntervals::WindowErrors(double windo
 
 namespace {
 
-// Mean log-likelihood of the window errors under σ_u = a|u| + b, and the mean e²/v.
+// Mean log-likelihood of the window errors under σ_u = a|u| + c t + b, and the mean e²/v.
 std::pair<double, double> Score(const std::vector<CalibrationWindowError>& windows, double a,
-                                double b) {
+                                double b, double c) {
   double ll = 0.0, normalised = 0.0;
   for (const CalibrationWindowError& w : windows) {
-    const double v = WindowVariance(w, a, b);
+    const double v = WindowVariance(w, a, b, c);
     if (v <= 0.0) return {-std::numeric_limits<double>::infinity(), 0.0};
     const double e2 = w.error_counts * w.error_counts;
     ll += -0.5 * (std::log(2.0 * kPi * v) + e2 / v);
@@ -102,50 +117,64 @@ std::pair<double, double> Score(const std::vector<CalibrationWindowError>& windo
 
 }  // namespace
 
-OdometryCalibration FitOdometryNoise(const std::vector<CalibrationWindowError>& windows) {
+OdometryCalibration FitOdometryNoise(const std::vector<CalibrationWindowError>& windows,
+                                     bool fit_turn) {
   OdometryCalibration best;
   best.windows = static_cast<int>(windows.size());
   best.mean_log_likelihood = -std::numeric_limits<double>::infinity();
   if (windows.empty()) return best;
-  // Coarse grid on a log scale, then two rounds of local refinement.
-  double a_lo = 1e-4, a_hi = 0.5, b_lo = 1e-3, b_hi = 2.0;
-  for (int round = 0; round < 3; ++round) {
-    constexpr int kSteps = 60;
-    double best_a = best.noise.a_u, best_b = best.noise.b_u;
-    for (int i = 0; i <= kSteps; ++i) {
-      const double a = a_lo * std::pow(a_hi / a_lo, static_cast<double>(i) / kSteps);
-      for (int j = 0; j <= kSteps; ++j) {
-        const double b = b_lo * std::pow(b_hi / b_lo, static_cast<double>(j) / kSteps);
-        const auto [ll, normalised] = Score(windows, a, b);
-        if (ll > best.mean_log_likelihood) {
-          best.mean_log_likelihood = ll;
-          best.mean_normalised_error = normalised;
-          best_a = a;
-          best_b = b;
+  // Coarse grid on a log scale, then rounds of local refinement. With the per-turn term the
+  // grid is three-dimensional (c_u's lowest grid value stands for "none"), coarser per axis
+  // and refined more often.
+  const int steps = fit_turn ? 24 : 60;
+  const int rounds = fit_turn ? 5 : 3;
+  double a_lo = 1e-4, a_hi = 0.5, b_lo = 1e-3, b_hi = 2.0, c_lo = 1e-4, c_hi = 0.5;
+  double best_a = best.noise.a_u, best_b = best.noise.b_u, best_c = 0.0;
+  for (int round = 0; round < rounds; ++round) {
+    const int c_steps = fit_turn ? steps : 0;
+    for (int i = 0; i <= steps; ++i) {
+      const double a = a_lo * std::pow(a_hi / a_lo, static_cast<double>(i) / steps);
+      for (int j = 0; j <= steps; ++j) {
+        const double b = b_lo * std::pow(b_hi / b_lo, static_cast<double>(j) / steps);
+        for (int k = 0; k <= c_steps; ++k) {
+          const double c = fit_turn ? c_lo * std::pow(c_hi / c_lo, static_cast<double>(k) / steps) : 0.0;
+          const auto [ll, normalised] = Score(windows, a, b, c);
+          if (ll > best.mean_log_likelihood) {
+            best.mean_log_likelihood = ll;
+            best.mean_normalised_error = normalised;
+            best_a = a;
+            best_b = b;
+            best_c = c;
+          }
         }
       }
     }
-    best.noise = {best_a, best_b};
-    const double a_step = std::pow(a_hi / a_lo, 2.0 / kSteps);
-    const double b_step = std::pow(b_hi / b_lo, 2.0 / kSteps);
+    const double a_step = std::pow(a_hi / a_lo, 2.0 / steps);
+    const double b_step = std::pow(b_hi / b_lo, 2.0 / steps);
+    const double c_step = std::pow(c_hi / c_lo, 2.0 / steps);
     a_lo = best_a / a_step;
     a_hi = best_a * a_step;
     b_lo = best_b / b_step;
     b_hi = best_b * b_step;
+    c_lo = best_c / c_step;
+    c_hi = best_c * c_step;
   }
-  // The wheels' correlation: the mean product of their normalised window errors (the
-  // windows come in (left, right) pairs of one stretch of driving).
-  double product = 0.0;
-  int pairs = 0;
-  const double a = best.noise.a_u, b = best.noise.b_u;
+  best.noise.a_u = best_a;
+  best.noise.b_u = best_b;
+  best.noise.c_u = best_c;
+  // The wheels' correlation ρ: E[e_L e_R] = ρ Σ s σ_L σ_R over a pair's window (s the sign of
+  // u_L u_R), estimated as Σ e_L e_R / √(v_L v_R) over Σ C / √(v_L v_R) — for driving straight
+  // (C = √(v_L v_R)) the mean product of the normalised window errors.
+  double product = 0.0, expected = 0.0;
+  const double a = best_a, b = best_b, c = best_c;
   for (std::size_t i = 0; i + 1 < windows.size(); i += 2) {
     const CalibrationWindowError& l = windows[i];
     const CalibrationWindowError& r = windows[i + 1];
-    product += l.error_counts * r.error_counts /
-               std::sqrt(WindowVariance(l, a, b) * WindowVariance(r, a, b));
-    ++pairs;
+    const double scale = std::sqrt(WindowVariance(l, a, b, c) * WindowVariance(r, a, b, c));
+    product += l.error_counts * r.error_counts / scale;
+    expected += WindowCrossVariance(l, a, b, c) / scale;
   }
-  if (pairs > 0) best.noise.correlation = std::clamp(product / pairs, -0.99, 0.99);
+  if (expected > 0.0) best.noise.correlation = std::clamp(product / expected, -0.99, 0.99);
   return best;
 }
 

@@ -29,13 +29,30 @@ struct CalibrationWindowError {
   double sum_abs_u{0.0};       // Σ |u_i|
   double sum_u2{0.0};          // Σ u_i²
   int intervals{0};
+  // The turning part of each interval, t_i = |u_R − u_L| / 2 (a pivot in place: t = |u|),
+  // for the per-turn term c_u of σ_u = a_u|u| + c_u t + b_u.
+  double sum_turn{0.0};        // Σ t_i
+  double sum_turn2{0.0};       // Σ t_i²
+  double sum_abs_u_turn{0.0};  // Σ |u_i| t_i
+  // The pair's cross terms (the same in its left and right entries), s_i = sgn(u_L u_R):
+  // E[e_L e_R] = ρ Σ s_i σ_L σ_R (slam/motion_model.h: the wheels' errors correlate along
+  // each wheel's own direction of rotation, so a pivot's correlation is −ρ).
+  double pair_uu{0.0};         // Σ s |u_L||u_R|
+  double pair_ut{0.0};         // Σ s t (|u_L| + |u_R|)
+  double pair_u{0.0};          // Σ s (|u_L| + |u_R|)
+  double pair_t2{0.0};         // Σ s t²
+  double pair_t{0.0};          // Σ s t
+  double pair_n{0.0};          // Σ s
 };
 
 // Each encoder interval's measured counts u and error e = u − u_true per wheel, gathered one
 // step at a time (a run that streams its steps keeps 32 bytes of each instead of the step).
+// With `skip_contact` the intervals with the bumper pressed are left out: for a filter that
+// models contact slip (OdometryNoise::contact_slip_sigma_rel) those are its business, not the
+// white noise's.
 class OdometryIntervals {
  public:
-  explicit OdometryIntervals(const worlds::RobotDef& robot);
+  explicit OdometryIntervals(const worlds::RobotDef& robot, bool skip_contact = false);
   void Add(const StepRecord& s);
   // The per-wheel window errors, as OdometryWindowErrors below.
   std::vector<CalibrationWindowError> WindowErrors(double window_s, bool remove_wheel_bias) const;
@@ -43,6 +60,7 @@ class OdometryIntervals {
  private:
   worlds::RobotDef robot_;
   double counts_per_m_;
+  bool skip_contact_{false};
   bool started_{false};
   Pose2 previous_;
   std::vector<std::array<double, 2>> u_, e_;
@@ -55,10 +73,16 @@ std::vector<CalibrationWindowError> OdometryWindowErrors(const worlds::RobotDef&
                                                          const RunResult& run, double window_s,
                                                          bool remove_wheel_bias = false);
 
-// The model's variance of a window's summed error under σ_u = a|u| + b:
-//   Σ (a|u_i| + b)² = a² Σu_i² + 2ab Σ|u_i| + n b².
-inline double WindowVariance(const CalibrationWindowError& w, double a, double b) {
-  return a * a * w.sum_u2 + 2.0 * a * b * w.sum_abs_u + w.intervals * b * b;
+// The model's variance of a window's summed error under σ_u = a|u| + c t + b:
+//   Σ (a|u_i| + c t_i + b)² = a² Σu² + c² Σt² + n b² + 2ac Σ|u|t + 2ab Σ|u| + 2bc Σt.
+inline double WindowVariance(const CalibrationWindowError& w, double a, double b, double c = 0.0) {
+  return a * a * w.sum_u2 + c * c * w.sum_turn2 + w.intervals * b * b + 2.0 * a * c * w.sum_abs_u_turn +
+         2.0 * a * b * w.sum_abs_u + 2.0 * b * c * w.sum_turn;
+}
+// Σ s_i σ_L σ_R over a pair's window: the window errors' covariance is ρ times this.
+inline double WindowCrossVariance(const CalibrationWindowError& w, double a, double b, double c = 0.0) {
+  return a * a * w.pair_uu + a * c * w.pair_ut + a * b * w.pair_u + c * c * w.pair_t2 +
+         2.0 * b * c * w.pair_t + b * b * w.pair_n;
 }
 
 struct OdometryCalibration {
@@ -70,8 +94,10 @@ struct OdometryCalibration {
   double mean_normalised_error{0.0};
 };
 
-// `windows` as OdometryWindowErrors gives them: (left, right) pairs. Fits a_u, b_u by
-// maximum likelihood on the marginals, then the wheels' correlation ρ from the pairs.
-OdometryCalibration FitOdometryNoise(const std::vector<CalibrationWindowError>& windows);
+// `windows` as OdometryWindowErrors gives them: (left, right) pairs. Fits a_u, b_u (and,
+// with `fit_turn`, the per-turn c_u) by maximum likelihood on the marginals, then the
+// wheels' correlation ρ from the pairs.
+OdometryCalibration FitOdometryNoise(const std::vector<CalibrationWindowError>& windows,
+                                     bool fit_turn = false);
 
 }  // namespace irslam::app

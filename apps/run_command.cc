@@ -102,10 +102,11 @@ ResolvedRun ResolveRun(const RunOptions& o) {
     run.expected_world_sha256 = file.world.sha256;
   }
   if (run.world_path.empty()) throw UsageError("run: give a WORLD file (or --config FILE)");
-  if (o.odometry_noise.size() == 2) {
+  if (o.odometry_noise.size() >= 2) {
     slam::OdometryNoise noise;
     noise.a_u = o.odometry_noise[0];
     noise.b_u = o.odometry_noise[1];
+    if (o.odometry_noise.size() == 3) noise.c_u = o.odometry_noise[2];
     run.config.odometry_noise = noise;
   }
   if (!o.script_path.empty()) run.config.controller.script = LoadScript(o.script_path);

@@ -154,12 +154,19 @@ const std::vector<Field>& Schema() {
                    return ordered_json{{"source", c.odometry_noise ? "given" : "calibrated"},
                                        {"a_u", n.a_u},
                                        {"b_u", n.b_u},
+                                       {"c_u", n.c_u},
                                        {"correlation", n.correlation}};
                  },
                  [](RunConfig& c, const ordered_json& v) {
                    const BadValue bad{"{\"source\": \"calibrated\" | \"given\", \"a_u\": a in [0, 1], "
-                                      "\"b_u\": b in [0, 100] counts, \"correlation\": rho in [-1, 1]}"};
-                   if (!v.is_object() || v.size() != 4 || !v.contains("source") || !v["source"].is_string()) throw bad;
+                                      "\"b_u\": b in [0, 100] counts, \"c_u\": c in [0, 1] (optional, 0), "
+                                      "\"correlation\": rho in [-1, 1]}"};
+                   const bool has_c = v.is_object() && v.contains("c_u");
+                   if (!v.is_object() || v.size() != (has_c ? 5u : 4u) || !v.contains("source") ||
+                       !v["source"].is_string()) {
+                     throw bad;
+                   }
+                   if (has_c && (!v["c_u"].is_number() || !std::isfinite(v["c_u"].get<double>()))) throw bad;
                    for (const char* k : {"a_u", "b_u", "correlation"}) {
                      if (!v.contains(k) || !v[k].is_number() || !std::isfinite(v[k].get<double>())) throw bad;
                    }
@@ -167,16 +174,20 @@ const std::vector<Field>& Schema() {
                    n.a_u = v["a_u"].get<double>();
                    n.b_u = v["b_u"].get<double>();
                    n.correlation = v["correlation"].get<double>();
-                   if (n.a_u < 0 || n.a_u > 1 || n.b_u < 0 || n.b_u > 100 || std::abs(n.correlation) > 1) throw bad;
+                   n.c_u = has_c ? v["c_u"].get<double>() : 0.0;
+                   if (n.a_u < 0 || n.a_u > 1 || n.b_u < 0 || n.b_u > 100 || n.c_u < 0 || n.c_u > 1 ||
+                       std::abs(n.correlation) > 1) {
+                     throw bad;
+                   }
                    const std::string source = v["source"].get<std::string>();
                    if (source == "given") {
                      c.odometry_noise = n;
                    } else if (source == "calibrated") {
                      c.odometry_noise.reset();
                      const slam::OdometryNoise k = CalibratedNoise(c);  // needs estimate_wheels read first
-                     if (n.a_u != k.a_u || n.b_u != k.b_u || n.correlation != k.correlation) {
+                     if (n.a_u != k.a_u || n.b_u != k.b_u || n.c_u != k.c_u || n.correlation != k.correlation) {
                        throw BadValue{"this build's calibrated values (a_u " + Human(k.a_u) + ", b_u " +
-                                      Human(k.b_u) + ", correlation " + Human(k.correlation) +
+                                      Human(k.b_u) + ", c_u " + Human(k.c_u) + ", correlation " + Human(k.correlation) +
                                       ") with source \"calibrated\"; other values need \"source\": \"given\""};
                      }
                    } else {

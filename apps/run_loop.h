@@ -36,8 +36,14 @@ inline constexpr slam::OdometryNoise kCalibratedOdometryNoise{0.0299, 0.0066};
 // The white part alone, for an estimator that estimates the wheel radius errors
 // (RunConfig::estimate_wheels): the same command with --remove-wheel-bias, which takes each
 // run's radius error (median over its 5 s windows) out of the count error before the fit;
-// there the wheels' white errors correlate with ρ = 0.573 (common-mode slip).
-inline constexpr slam::OdometryNoise kCalibratedWhiteOdometryNoise{0.0212, 0.0008, 0.0, 0.573};
+// there the wheels' white errors correlate with ρ = 0.573 (common-mode slip; since issue 10
+// signed along each wheel's rotation, slam/motion_model.h). These windows include the
+// furniture room's bump episodes, which the contact slip model covers as well: with
+// --skip-contact the same worlds give a_u 0.0073, b_u 0.0049, ρ 0.078. A re-derivation with a
+// per-turn term over both controllers (README, "Odometry realism and noise calibration":
+// a_u 0.0065, b_u 0.0009, c_u 0.150, ρ 0.531) is more consistent in mc but less accurate in the
+// apartments, so it is an option (config key estimator.odometry_noise), not this default.
+inline constexpr slam::OdometryNoise kCalibratedWhiteOdometryNoise{0.0212, 0.0008, 0.0, 0.0, 0.573};
 
 // Which estimator runs beside dead reckoning, and how it associates beams with features.
 enum class EstimatorKind { kNone, kEkf, kFej };  // "none" | "ekf" | "fej"

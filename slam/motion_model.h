@@ -11,7 +11,9 @@
 //     ∂x'/∂u_L = k/2 cos a + Δs sin a · k/(2b),   ∂x'/∂u_R = k/2 cos a − Δs sin a · k/(2b)
 //     ∂y'/∂u_L = k/2 sin a − Δs cos a · k/(2b),   ∂y'/∂u_R = k/2 sin a + Δs cos a · k/(2b)
 //     ∂θ'/∂u_L = −k/b,                            ∂θ'/∂u_R = k/b          (a = θ + Δθ/2)
-//   Q = diag(σ_uL², σ_uR²),  σ_u = a_u |u| + b_u.
+//   Q = [[σ_uL², ρ s σ_uL σ_uR], [ρ s σ_uL σ_uR, σ_uR²]],  σ_u = a_u |u| + c_u t + b_u,
+//     t = |u_R − u_L|/2 the interval's turning counts, s = sgn(u_L u_R) (slip follows each
+//     wheel's direction of rotation).
 #pragma once
 
 #include <Eigen/Core>

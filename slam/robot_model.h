@@ -67,13 +67,18 @@ struct RobotModel {
 struct OdometryNoise {
   double a_u{0.01};  // relative part, dimensionless
   double b_u{0.02};  // absolute part, counts per interval
+  // Per-turn part: σ_u += c_u·t with t = |u_R − u_L|/2 the interval's turning counts (a pivot
+  // in place turns with t = |u|). Wheels scrub sideways while the robot turns, so turning
+  // costs more than the same travel straight; 0: none.
+  double c_u{0.0};
   // Each wheel's radius error ε (true radius r·(1 + ε)) as a state of the filter, constant,
   // with this prior σ; 0: not estimated (the radii are taken as nominal). Then σ_u is
   // meant to describe the white part of the count error only.
   double wheel_scale_sigma_rel{0.0};
-  // Correlation of the two wheels' count errors within an interval: Q's off-diagonal is
-  // ρ σ_uL σ_uR. Common-mode error (both wheels slip alike) moves the robot along its
-  // path and turns it little; independent wheels (ρ = 0) turn it the most.
+  // Correlation of the two wheels' count errors within an interval, each error signed along
+  // its wheel's direction of rotation: Q's off-diagonal is ρ σ_uL σ_uR sgn(u_L u_R).
+  // Common-mode error (both wheels slip alike) moves the robot along its path and turns it
+  // little when driving; in a pivot (u_L = −u_R) the same slip turns it the most.
   double correlation{0.0};
   // While the bumper is pressed: σ_s of one unknown scale error per wheel common to the
   // contact episode (slam/contact_slip.h); 0: contact is not modelled.

@@ -101,6 +101,10 @@ TEST(OdometryCalibrationTest, FitRecoversTheWheelsCorrelation) {
     const double u = 2.0 + 6.0 * static_cast<double>(k % 4) / 3.0;  // 2 … 8 counts
     w.sum_abs_u = w.intervals * u;
     w.sum_u2 = w.intervals * u * u;
+    // Both wheels forward (s = +1), not turning: Σ s σ_L σ_R = n (a u + b)².
+    w.pair_uu = w.intervals * u * u;
+    w.pair_u = w.intervals * 2.0 * u;
+    w.pair_n = w.intervals;
     const double sigma = std::sqrt(static_cast<double>(w.intervals)) * (a * u + b);
     const double g1 = rng.Gaussian(), g2 = rng.Gaussian();
     CalibrationWindowError left = w, right = w;
@@ -112,6 +116,55 @@ TEST(OdometryCalibrationTest, FitRecoversTheWheelsCorrelation) {
   const OdometryCalibration fit = FitOdometryNoise(windows);
   EXPECT_NEAR(fit.noise.correlation, rho, 3.0 * 0.016);
   EXPECT_NEAR(fit.noise.a_u, a, 0.2 * a);
+}
+
+TEST(OdometryCalibrationTest, FitRecoversThePerTurnTermAndThePivotsCorrelation) {
+  // Per-interval errors drawn from σ_u = a|u| + c t + b (t = |u_R − u_L|/2) with the wheels'
+  // errors correlated by ρ along each wheel's rotation, over windows that drive straight,
+  // curve or pivot in place (u_L = −u_R): the three-term fit and the signed correlation must
+  // find a, c and ρ back, where a straight-only calibration could not see c at all.
+  RandomStream rng(11, "calibration_turn_test");
+  const double a = 0.02, b = 0.01, c = 0.06, rho = 0.5;
+  std::vector<CalibrationWindowError> windows;
+  for (int k = 0; k < 3000; ++k) {
+    const double speed = 2.0 + 4.0 * rng.Uniform();
+    double ul = speed, ur = speed;
+    if (k % 3 == 1) ur = 0.5 * speed;           // a curve
+    if (k % 3 == 2) ul = -speed;                // a pivot
+    // Through OdometryIntervals' own window sums: one interval repeated, errors drawn.
+    CalibrationWindowError left, right;
+    for (int i = 0; i < 50; ++i) {
+      const double t = 0.5 * std::abs(ur - ul);
+      const double sl = a * std::abs(ul) + c * t + b, sr = a * std::abs(ur) + c * t + b;
+      const double s = (ul * ur > 0) ? 1.0 : -1.0;
+      const double g1 = rng.Gaussian(), g2 = rng.Gaussian();
+      const double el = sl * g1;
+      const double er = sr * (s * rho * g1 + std::sqrt(1.0 - rho * rho) * g2);
+      for (CalibrationWindowError* w : {&left, &right}) {
+        const double u = (w == &left) ? std::abs(ul) : std::abs(ur);
+        w->error_counts += (w == &left) ? el : er;
+        w->sum_abs_u += u;
+        w->sum_u2 += u * u;
+        w->sum_turn += t;
+        w->sum_turn2 += t * t;
+        w->sum_abs_u_turn += u * t;
+        w->pair_uu += s * std::abs(ul) * std::abs(ur);
+        w->pair_ut += s * t * (std::abs(ul) + std::abs(ur));
+        w->pair_u += s * (std::abs(ul) + std::abs(ur));
+        w->pair_t2 += s * t * t;
+        w->pair_t += s * t;
+        w->pair_n += s;
+        ++w->intervals;
+      }
+    }
+    windows.push_back(left);
+    windows.push_back(right);
+  }
+  const OdometryCalibration fit = FitOdometryNoise(windows, true);
+  EXPECT_NEAR(fit.noise.a_u, a, 0.25 * a);
+  EXPECT_NEAR(fit.noise.c_u, c, 0.25 * c);
+  EXPECT_NEAR(fit.noise.correlation, rho, 0.06);
+  EXPECT_NEAR(fit.mean_normalised_error, 1.0, 0.06);
 }
 
 }  // namespace

@@ -76,5 +76,25 @@ TEST(MotionModelTest, NoiseGrowsWithCounts) {
   EXPECT_DOUBLE_EQ(Q(0, 1), 0.0);
 }
 
+TEST(MotionModelTest, TurningAndCorrelationFollowEachWheel) {
+  // σ_u = a|u| + c t + b with t = |u_R − u_L|/2, by hand; the off-diagonal ρ σ_L σ_R carries
+  // the sign of u_L u_R: driving forward both wheels slip alike (+), in a pivot the same
+  // slip is opposite in counts (−), a standing wheel has no correlated slip (0).
+  OdometryNoise noise{0.05, 0.3};
+  noise.c_u = 0.1;
+  noise.correlation = 0.5;
+  const Eigen::Matrix2d pivot = OdometryCovariance(-10.0, 10.0, noise);
+  const double s = 0.05 * 10.0 + 0.1 * 10.0 + 0.3;
+  EXPECT_DOUBLE_EQ(pivot(0, 0), s * s);
+  EXPECT_DOUBLE_EQ(pivot(1, 1), s * s);
+  EXPECT_DOUBLE_EQ(pivot(0, 1), -0.5 * s * s);
+  const Eigen::Matrix2d forward = OdometryCovariance(8.0, 12.0, noise);
+  const double sl = 0.05 * 8.0 + 0.1 * 2.0 + 0.3, sr = 0.05 * 12.0 + 0.1 * 2.0 + 0.3;
+  EXPECT_DOUBLE_EQ(forward(0, 0), sl * sl);
+  EXPECT_DOUBLE_EQ(forward(1, 1), sr * sr);
+  EXPECT_DOUBLE_EQ(forward(0, 1), 0.5 * sl * sr);
+  EXPECT_DOUBLE_EQ(OdometryCovariance(0.0, 6.0, noise)(0, 1), 0.0);
+}
+
 }  // namespace
 }  // namespace irslam::slam
