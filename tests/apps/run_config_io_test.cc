@@ -23,6 +23,8 @@ RunConfigFile Example() {
   f.config.estimator = EstimatorKind::kEkf;
   f.config.association = AssociationKind::kScenario;
   f.config.odometry_noise = slam::OdometryNoise{0.031, 0.007};
+  f.config.odometry_noise->c_u = 0.15;
+  f.config.odometry_noise->correlation = 0.5;
   f.config.scenario.max_branches = 3;
   f.config.scenario.gate_one_beam_chi2 = 9.5;
   f.config.wall_init.min_samples = 9;
@@ -47,6 +49,8 @@ TEST(RunConfigIoTest, EveryKeyReadsBackToTheSameConfiguration) {
   EXPECT_EQ(back.config.wall_init.min_samples, 9);
   ASSERT_TRUE(back.config.odometry_noise.has_value());
   EXPECT_EQ(back.config.odometry_noise->b_u, 0.007);
+  EXPECT_EQ(back.config.odometry_noise->c_u, 0.15);
+  EXPECT_EQ(back.config.odometry_noise->correlation, 0.5);
   EXPECT_EQ(back.world.sha256, std::string(64, 'a'));
   // Units in the keys, every scenario threshold present (SPEC §5.5: all reported).
   for (const char* key : {"\"duration_s\": 33.5", "\"speed_m_s\": 0.15", "\"physics_rate_hz\": 200.0",
