@@ -134,12 +134,13 @@ CoverageEvaluator::CoverageEvaluator(const worlds::World& world, const TrapWindo
 }
 
 void CoverageEvaluator::Add(const StepRecord& s) {
-  // Per whole second of the run: new floor, bump onsets, in-place turning (the times are
+  // Per whole second of the run: new floor, bump onsets, time pressed, in-place turning (the times are
   // increasing, so a step's second is never past the last one's: the bins only grow).
   const auto bin = static_cast<std::size_t>(std::max(0.0, std::floor(s.time_s - 1e-9)));
   if (bin >= new_m2_.size()) {
     new_m2_.resize(bin + 1, 0.0);
     pivot_s_.resize(bin + 1, 0.0);
+    pressed_s_.resize(bin + 1, 0.0);
     bumps_.resize(bin + 1, 0);
   }
   new_m2_[bin] += tracker_.Visit(s.truth.translation());
@@ -154,6 +155,10 @@ void CoverageEvaluator::Add(const StepRecord& s) {
   if (started_) {
     const double dt = s.time_s - last_time_s_;
     if (dt > 0.0) {
+      if (s.bumper) {  // held over the interval that ends with this step
+        pressed_s_[bin] += dt;
+        m_.bumper_pressed_s += dt;
+      }
       const double speed = Distance(s.truth.translation(), last_truth_.translation()) / dt;
       const double turn = std::abs(WrapAngle(s.truth.theta_rad - last_truth_.theta_rad)) / dt;
       if (speed < traps_.pivot_max_speed_m_s && turn > traps_.pivot_min_turn_rad_s) {
@@ -172,10 +177,11 @@ CoverageMetrics CoverageEvaluator::Finish(CoverageGrid* grid) const {
   const TrapWindowDef& traps = traps_;
   const double duration_s = started_ ? last_time_s_ : 0.0;
   const auto seconds = static_cast<std::size_t>(std::ceil(duration_s)) + 1;
-  std::vector<double> new_m2 = new_m2_, pivot_s = pivot_s_;
+  std::vector<double> new_m2 = new_m2_, pivot_s = pivot_s_, pressed_s = pressed_s_;
   std::vector<int> bumps = bumps_;
   new_m2.resize(std::max(seconds, new_m2.size()), 0.0);
   pivot_s.resize(new_m2.size(), 0.0);
+  pressed_s.resize(new_m2.size(), 0.0);
   bumps.resize(new_m2.size(), 0);
   m.floor_coverage_fraction = tracker_.fraction();
   m.bumps_per_minute = duration_s > 0.0 ? bump_total_ / (duration_s / 60.0) : 0.0;
@@ -184,21 +190,25 @@ CoverageMetrics CoverageEvaluator::Finish(CoverageGrid* grid) const {
   const auto w = static_cast<std::size_t>(std::llround(traps.window_s));
   double trapped_until = -1.0;
   if (w > 0 && seconds > w) {
-    double win_new = 0.0, win_pivot = 0.0;
+    double win_new = 0.0, win_pivot = 0.0, win_pressed = 0.0;
     int win_bumps = 0;
     for (std::size_t k = 0; k < seconds; ++k) {
       win_new += new_m2[k];
       win_pivot += pivot_s[k];
+      win_pressed += pressed_s[k];
       win_bumps += bumps[k];
       if (k >= w) {
         win_new -= new_m2[k - w];
         win_pivot -= pivot_s[k - w];
+        win_pressed -= pressed_s[k - w];
         win_bumps -= bumps[k - w];
       }
       if (k + 1 < w || static_cast<double>(k + 1) > duration_s + 1e-9) continue;
       if (!(win_new < traps.min_new_floor_m2)) continue;
       ++m.low_gain_windows;
-      const bool busy = win_bumps >= traps.bumps || win_pivot >= traps.pivot_s;
+      // (the sums over 60 bins of steps' dt: a hair under their exact total at times)
+      const bool busy = win_bumps >= traps.bumps || win_pressed >= traps.pressed_s - 1e-9 ||
+                        win_pivot >= traps.pivot_s;
       if (!busy) continue;
       const double start = static_cast<double>(k + 1 - w), end = static_cast<double>(k + 1);
       ++m.trap_windows;

@@ -73,8 +73,9 @@ class CoverageTracker {
 // Trap windows (issue 11, in its words: "no 60-second window with less than 0.25 m² of new
 // floor while the robot is bumping or turning in place"): a 60 s window, sliding by 1 s, in
 // which the body swept less than 0.25 m² of new floor while the robot was bumping (≥ 3 bump
-// onsets in the window) or turning in place (≥ 15 s of it with the centre slower than 3 cm/s
-// and the body turning faster than 0.3 rad/s). Nothing else is asked of the window: a robot
+// onsets in the window, or the bumper held for ≥ 15 s of it: a robot wedged against an
+// obstacle bumps once and then presses on) or turning in place (≥ 15 s of it with the centre
+// slower than 3 cm/s and the body turning faster than 0.3 rad/s). Nothing else is asked of the window: a robot
 // that bounces on across a room it has finished is as trapped by this rule as one caught in
 // a closet, so a controller meets it only by not bumping or pivoting where it finds no new
 // floor (for the vacuum: edge cleaning along the walls, which its bumper rarely meets).
@@ -84,6 +85,7 @@ struct TrapWindowDef {
   double window_s{60.0};
   double min_new_floor_m2{0.25};
   int bumps{3};
+  double pressed_s{15.0};  // bumper held this long in the window: bumping too
   double pivot_s{15.0};
   double pivot_max_speed_m_s{0.03};
   double pivot_min_turn_rad_s{0.3};
@@ -101,10 +103,12 @@ struct CoverageMetrics {
   double trapped_s{0.0};             // time covered by those windows (their union)
   std::optional<double> first_trap_s;  // start of the first such window
   double in_place_turning_s{0.0};    // time turning in place over the whole run
+  double bumper_pressed_s{0.0};      // time with the bumper held over the whole run
 };
 
 // Coverage of a run one step at a time, in order, without keeping the steps: per second of
-// the run its new floor, bump onsets and in-place turning (a few bytes per second).
+// the run its new floor, bump onsets, time pressed and in-place turning (a few bytes per
+// second).
 // Finish() gives what EvaluateCoverage gives for the steps added (EvaluateCoverage is this
 // class).
 class CoverageEvaluator {
@@ -118,7 +122,7 @@ class CoverageEvaluator {
   TrapWindowDef traps_;
   CoverageTracker tracker_;
   CoverageMetrics m_;
-  std::vector<double> new_m2_, pivot_s_;
+  std::vector<double> new_m2_, pivot_s_, pressed_s_;
   std::vector<int> bumps_;
   int bump_total_{0};
   bool was_bumped_{false};

@@ -216,6 +216,7 @@ int CoverageCommand(const CoverageOptions& o) {
       r["low_gain_windows"] = c.low_gain_windows;
       r["first_trap_s"] = c.first_trap_s ? ordered_json(*c.first_trap_s) : ordered_json(nullptr);
       r["in_place_turning_s"] = c.in_place_turning_s;
+      r["bumper_pressed_s"] = c.bumper_pressed_s;
       json_runs.push_back(r);
     }
     auto median_opt = [](const std::vector<double>& v) {

@@ -36,6 +36,12 @@ struct VacuumDef {
   // Side beam set point while edge cleaning: close to the wall, as a vacuum's side brush
   // wants it, but above the IR's 0.10 m minimum range with room for its 10 % noise.
   double edge_distance_m{0.12};
+  // A held bumper is a contact (spiral, straight runs and edge passes turn away while it is
+  // pressed, the escape's forward retrace backs off). false: the vacuum reacts to bump onsets
+  // only, as it did before 3433994, and so, wedged, keeps turning its wheels against the
+  // obstacle; tests/apps/consistency_test.cc drives it to put the estimator's contact slip
+  // model to the test. Library only: config.json does not record it (always true there).
+  bool react_to_held_bumper{true};
 };
 
 struct ControllerDef {

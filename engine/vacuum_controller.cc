@@ -287,6 +287,11 @@ WheelCommand VacuumController::Command(const SensorFrame& latest) {
 
   const bool bump_onset = latest.bumper && !was_bumped_;
   was_bumped_ = latest.bumper;
+  // Driving forwards with the bumper still pressed (a back-up too short to free it, a wall
+  // met at a grazing angle, a wedge) is a contact as much as a new bump: pushing on grinds
+  // the body against the obstacle while the wheels report a run (generated apartment rooms 4
+  // seed 100, run seed 1: 35 minutes wedged, the odometry 219 m off).
+  const bool contact = def_.vacuum.react_to_held_bumper ? latest.bumper : bump_onset;
   if (bump_onset) {  // the contact is somewhere on the front half: remember its middle
     memory_.MarkObstacle(odometry_.pose() * Vec2{robot_.radius_m + 0.03, 0.0});
   }
@@ -321,7 +326,7 @@ WheelCommand VacuumController::Command(const SensorFrame& latest) {
 
   switch (behaviour_) {
     case Behaviour::kSpiral: {
-      if (bump_onset || ObstacleAhead()) {
+      if (contact || ObstacleAhead()) {
         OnContactInFill();
         break;
       }
@@ -337,7 +342,7 @@ WheelCommand VacuumController::Command(const SensorFrame& latest) {
       return Drive(v, v / radius);
     }
     case Behaviour::kStraight: {
-      if (bump_onset || ObstacleAhead()) {
+      if (contact || ObstacleAhead()) {
         OnContactInFill();
         break;
       }
@@ -388,7 +393,7 @@ WheelCommand VacuumController::Command(const SensorFrame& latest) {
     }
     case Behaviour::kEdge: {
       const double along = odometry_.distance_m() - mode_start_distance_m_;
-      if (bump_onset) {
+      if (contact) {
         const RangeReading side = scan_.empty() ? RangeReading{} : scan_[beams_.side];
         if (side.valid() && std::abs(side.range_m - def_.vacuum.edge_distance_m) < kWallOnRightTolerance_m) {
           // The wall is where it should be, so something stands in the edge path on the
@@ -437,6 +442,8 @@ WheelCommand VacuumController::Command(const SensorFrame& latest) {
       const double facing = odometry_.pose().theta_rad + (reverse ? kPi : 0.0);
       const double error = WrapAngle(std::atan2(to.y, to.x) - facing);
       if (std::abs(error) > 0.8) return Drive(0.0, std::copysign(kTurnRate_rad_s, error));
+      // Going forwards with the bumper pressed: back off until it frees, then go on.
+      if (def_.vacuum.react_to_held_bumper && latest.bumper && !reverse) return Drive(-kBackUpSpeed_m_s, 0.0);
       const double speed = reverse ? -kRetraceSpeed_m_s : def_.speed_m_s;
       return Drive(speed * std::cos(error), kRetraceGain_1_s * error);
     }

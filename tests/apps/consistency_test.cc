@@ -45,30 +45,51 @@ TEST(ConsistencyTest, FejPoseAneesOverFiftyRunsLiesInTheChiSquareBand) {
               100 * ekf.pose.in_band_fraction);
 }
 
-// The vacuum controller bumps and, jammed in a corner, turns its wheels while the body stays
-// (`irslam run worlds/l_room.json --seed 1000`: pinned for 5 s at t = 90 s while turning in
-// place, dead reckoning's heading error grew by 81°). With the bumper-aware slip
-// model (slam/contact_slip.h) the oracle FEJ filter stays in the band over 20 runs of
-// 300 s; without it the same runs are overconfident by two orders of magnitude (measured
-// 292), which shows the check can see the failure it is about.
-MonteCarloResult RunVacuum(double contact_slip_sigma_rel) {
+// The estimator's contact slip model (slam/contact_slip.h) is about a robot pressed against
+// an obstacle whose wheels keep turning: the counts of the episode describe motion the body
+// did not make. The default vacuum backs off as soon as its bumper is held (3433994), so it
+// hardly grinds any more (L-room, the runs below: FEJ pose ANEES 3.59 with the model, 3.77
+// without). A bump-and-turn robot that reacts to bump onsets only (the vacuum with
+// react_to_held_bumper false, as it was before) keeps turning its wheels while wedged
+// (`irslam run worlds/l_room.json --seed 1000` on 7a4637c: 4.9 s pressed in a corner at
+// t = 89.7 s, the body turned 170° and 5 cm, the counts 251° and 36 cm). 20 runs of 300 s in
+// the L-room, oracle association, seeds from 1000. Not covered, measured: pinned head-on,
+// both wheels slip fully and together (the model takes them independent, so such a push
+// is 2.8 σ along the track): a scripted drive of four head-on pushes of 0.35–0.68 m of counts
+// each gives 179 with the model, 5692 without (irslam mc worlds/l_room.json --controller
+// script, 20 x 100 s).
+MonteCarloResult RunVacuum(bool react_to_held_bumper, double contact_slip_sigma_rel) {
   RunConfig config;
   config.duration_s = 300.0;
   config.controller.kind = "vacuum";
+  config.controller.vacuum.react_to_held_bumper = react_to_held_bumper;
   config.estimator = EstimatorKind::kFej;
   config.contact_slip_sigma_rel = contact_slip_sigma_rel;
   return OracleRuns("l_room", config, 20);
 }
 
-TEST(ConsistencyTest, VacuumDrivingWithBumpsStaysInTheBandWhenContactSlipIsModelled) {
-  const MonteCarloResult with_slip = RunVacuum(RunConfig{}.contact_slip_sigma_rel);
+// With the model the filter is inside the χ² band; without it the same runs are
+// overconfident far beyond it (measured: 3.49 with, 291.78 without, band [2.02, 4.16]),
+// which shows the check sees the failure the model is there for.
+TEST(ConsistencyTest, WedgedVacuumTurningItsWheelsStaysInTheBandWhenContactSlipIsModelled) {
+  const MonteCarloResult with_slip = RunVacuum(false, RunConfig{}.contact_slip_sigma_rel);
   EXPECT_TRUE(with_slip.pose.band.Contains(with_slip.pose.mean))
       << "FEJ ANEES " << with_slip.pose.mean << " outside [" << with_slip.pose.band.lower << ", "
       << with_slip.pose.band.upper << "]";
-  const MonteCarloResult without = RunVacuum(0.0);
+  const MonteCarloResult without = RunVacuum(false, 0.0);
   EXPECT_GT(without.pose.mean, 10.0 * with_slip.pose.band.upper);
-  std::printf("vacuum, L-room, 20 runs x 300 s: FEJ pose ANEES %.2f with contact slip, %.2f without\n",
+  std::printf("wedged vacuum, L-room, 20 runs x 300 s: FEJ pose ANEES %.2f with contact slip, %.2f without\n",
               with_slip.pose.mean, without.pose.mean);
+}
+
+// The default vacuum (bumps, backs off a held bumper, turns in place, spirals) with the
+// default estimator configuration: inside the band (measured 3.59).
+TEST(ConsistencyTest, DefaultVacuumDrivingWithBumpsStaysInTheBand) {
+  const MonteCarloResult runs = RunVacuum(true, RunConfig{}.contact_slip_sigma_rel);
+  EXPECT_TRUE(runs.pose.band.Contains(runs.pose.mean))
+      << "FEJ ANEES " << runs.pose.mean << " outside [" << runs.pose.band.lower << ", "
+      << runs.pose.band.upper << "]";
+  std::printf("vacuum, L-room, 20 runs x 300 s: FEJ pose ANEES %.2f\n", runs.pose.mean);
 }
 
 }  // namespace

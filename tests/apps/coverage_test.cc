@@ -114,6 +114,34 @@ TEST(CoverageTest, BumpingInOnePlaceIsATrapWindowAndBumpingOnNewFloorIsNot) {
   EXPECT_GT(b.bumps_per_minute, 5.0);
 }
 
+TEST(CoverageTest, PressingOnWedgedInOnePlaceIsATrapWindowAndPressingAlongNewFloorIsNot) {
+  const worlds::World world = Rectangle();
+  // 120 s at 100 Hz in one place, the bumper pressed after t = 30 s: one bump onset, and
+  // 90 s pressed. A window is busy once 15 s of it are pressed: each of the 61 windows
+  // [s, s + 60 s], s = 0 … 60, has 30 s or more; new floor: only the first stamp's.
+  std::vector<StepRecord> wedged;
+  for (int k = 0; k <= 12000; ++k) wedged.push_back(At(0.01 * k, {1.0, 1.0}, 0.0, 0.01 * k > 30.0 + 1e-9));
+  const CoverageMetrics a = EvaluateCoverage(world, wedged);
+  EXPECT_NEAR(a.bumper_pressed_s, 90.0, 1e-6);
+  EXPECT_EQ(a.trap_windows, 61);
+  ASSERT_TRUE(a.first_trap_s);
+  EXPECT_EQ(*a.first_trap_s, 0.0);
+  // Pressed after t = 46 s instead: 14 s in the first window [0, 60] (not busy), 15 s in
+  // [1, 61] (busy): windows s = 1 … 60.
+  for (StepRecord& s : wedged) s.bumper = s.time_s > 46.0 + 1e-9;
+  const CoverageMetrics b = EvaluateCoverage(world, wedged);
+  EXPECT_EQ(b.trap_windows, 60);
+  ASSERT_TRUE(b.first_trap_s);
+  EXPECT_EQ(*b.first_trap_s, 1.0);
+  // The lawn-mower rows with the bumper held all the way (brushing a wall, say): 3.6 m² of
+  // new floor a minute, no trap.
+  std::vector<StepRecord> rows = LawnMower(0.0);
+  for (StepRecord& s : rows) s.bumper = true;
+  const CoverageMetrics c = EvaluateCoverage(world, rows);
+  EXPECT_EQ(c.trap_windows, 0);
+  EXPECT_GT(c.bumper_pressed_s, 0.99 * rows.back().time_s);
+}
+
 TEST(CoverageTest, BumpingAcrossAFinishedRoomIsATrapWindowAndGlidingAcrossItIsNot) {
   // The rows twice. The second pass finds no new floor: bumping every 10 s while it does
   // is what the issue calls a trap (wherever the robot is); driving the rows again without
