@@ -5,11 +5,13 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "apps/commands.h"
 #include "apps/run_loop.h"
+#include "slam/scenario/scenario_estimator.h"
 #include "worlds/world_loader.h"
 
 namespace {
@@ -54,9 +56,12 @@ double ThreadCpuSeconds() {
 // smallest apartment/rectangle ratio (issue 14 wants ≥ 0.5, and ≥ 1500× for scenario).
 // `filter`: "dense" | "compressed" (slam/ekf_slam.h; the same estimate). `controller`:
 // "wall-follow" (the library's RunConfig default, as the figures before issue 11 were
-// measured) or "vacuum" (the default of `irslam run`, what a user's run costs).
+// measured) or "vacuum" (the default of `irslam run`, what a user's run costs). `from_root`:
+// scenario association's replays all start from the last committed state (no checkpoints,
+// as before they were kept: the same estimate, more work).
 void BM_ApartmentsOverRectangle(benchmark::State& state, std::string association,
-                                std::string filter, std::string controller) {
+                                std::string filter, std::string controller,
+                                bool from_root = false) {
   const std::vector<std::string> names = {"rectangle", "apartments/r2v_07343bab_complex",
                                           "apartments/r2v_04427c4f_complex",
                                           "apartments/r2v_01d1a3c5_typical"};
@@ -70,11 +75,18 @@ void BM_ApartmentsOverRectangle(benchmark::State& state, std::string association
   config.association = irslam::app::ParseAssociationKind(association);
   config.compressed_filter.enabled = filter == "compressed";
   config.controller.kind = controller;
+  irslam::app::RunPlugins plugins;
+  if (from_root) {
+    plugins.estimator = [](const irslam::slam::EstimatorDef& def) {
+      return std::unique_ptr<irslam::slam::Estimator>(
+          std::make_unique<irslam::slam::scenario::ScenarioEstimator>(def, 0));
+    };
+  }
   std::vector<double> cpu_s(names.size(), 0.0);
   for (auto _ : state) {
     for (std::size_t k = 0; k < worlds.size(); ++k) {
       const double t0 = ThreadCpuSeconds();
-      const irslam::app::RunResult result = irslam::app::Run(worlds[k], config);
+      const irslam::app::RunResult result = irslam::app::Run(worlds[k], config, {}, {}, plugins);
       benchmark::DoNotOptimize(result.steps.data());
       cpu_s[k] += ThreadCpuSeconds() - t0;
     }
@@ -98,6 +110,9 @@ BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, oracle_compressed, std::string("or
 BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, scenario_dense, std::string("scenario"), std::string("dense"),
                   std::string("wall-follow"))
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, scenario_dense_from_root, std::string("scenario"),
+                  std::string("dense"), std::string("wall-follow"), true)
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, scenario_compressed, std::string("scenario"),
                   std::string("compressed"), std::string("wall-follow"))
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
@@ -106,6 +121,9 @@ BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, oracle_dense_vacuum, std::string("
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, scenario_dense_vacuum, std::string("scenario"),
                   std::string("dense"), std::string("vacuum"))
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_ApartmentsOverRectangle, scenario_dense_vacuum_from_root,
+                  std::string("scenario"), std::string("dense"), std::string("vacuum"), true)
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 // Issue 14: `irslam mc` with 1 and with 2 threads on the same 20 runs (rectangle, fej, the

@@ -3,6 +3,9 @@
 // time, the real-time factor in simulated s per CPU s, and scenario association's counters.
 //
 //   build/bench/loop_profile apartments/r2v_01d1a3c5_typical scenario [repeat] [dense|compressed]
+//                            [controller] [checkpoint budget bytes]
+// controller: default wall-follow (irslam run's default: vacuum); budget: the scenario
+// estimator's replay checkpoints (default ScenarioEstimator's, 0: every replay from the root).
 #include <cstdio>
 #include <ctime>
 #include <memory>
@@ -47,7 +50,7 @@ class Keep final : public irslam::slam::Estimator {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s WORLD(oracle|scenario) ASSOCIATION [repeat] [dense|compressed]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s WORLD ASSOCIATION(oracle|scenario) [repeat] [dense|compressed] [controller] [budget]\n", argv[0]);
     return 2;
   }
   const std::string world_name = argv[1];
@@ -59,11 +62,15 @@ int main(int argc, char** argv) {
   config.estimator = irslam::app::EstimatorKind::kFej;
   config.association = irslam::app::ParseAssociationKind(argv[2]);
   config.compressed_filter.enabled = argc > 4 && std::string(argv[4]) == "compressed";
+  if (argc > 5) config.controller.kind = argv[5];
+  const std::size_t budget =
+      argc > 6 ? std::stoull(argv[6])
+               : irslam::slam::scenario::ScenarioEstimator::kDefaultCheckpointBudgetBytes;
   std::shared_ptr<irslam::slam::scenario::ScenarioEstimator> scenario;
   irslam::app::RunPlugins plugins;
   if (config.association == irslam::app::AssociationKind::kScenario) {
     plugins.estimator = [&](const irslam::slam::EstimatorDef& def) {
-      scenario = std::make_shared<irslam::slam::scenario::ScenarioEstimator>(def);
+      scenario = std::make_shared<irslam::slam::scenario::ScenarioEstimator>(def, budget);
       return std::unique_ptr<irslam::slam::Estimator>(std::make_unique<Keep>(scenario));
     };
   }
@@ -81,6 +88,12 @@ int main(int argc, char** argv) {
                   static_cast<long long>(c.branches_materialised), static_cast<long long>(c.merged),
                   static_cast<long long>(c.commits), static_cast<long long>(c.beams_dropped),
                   static_cast<long long>(c.replays), c.max_branches);
+      std::printf("  replays from a checkpoint %lld, scans replayed %lld, checkpoints kept %lld, "
+                  "checkpoint bytes max %lld\n",
+                  static_cast<long long>(c.replays_from_checkpoint),
+                  static_cast<long long>(c.scans_replayed),
+                  static_cast<long long>(c.checkpoints_kept),
+                  static_cast<long long>(c.checkpoint_bytes_max));
       std::printf("  map features %zu, state %d\n", scenario->map().size(),
                   scenario->best().filter.state_size());
     }

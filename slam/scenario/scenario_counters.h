@@ -15,6 +15,10 @@ struct ScenarioCounters {
   std::int64_t commits{0};        // the branch set collapsed to one
   std::int64_t beams_dropped{0};  // ambiguous too long
   std::int64_t replays{0};
+  std::int64_t replays_from_checkpoint{0};  // replays that started after the root scan
+  std::int64_t scans_replayed{0};
+  std::int64_t checkpoints_kept{0};
+  std::int64_t checkpoint_bytes_max{0};     // the most the kept branch sets held at once
   int max_branches{1};
 };
 

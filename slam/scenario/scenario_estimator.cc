@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <iterator>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -41,10 +43,25 @@ void Validate(const ScenarioOptions& o) {
   Require(o.chain_min_length_m >= 0.0, "chain_min_length_m must be ≥ 0");
 }
 
+std::size_t BranchSetBytes(const std::vector<ScenarioBranch>& branches) {
+  std::size_t bytes = 0;
+  for (const ScenarioBranch& b : branches) {
+    const auto n = static_cast<std::size_t>(b.filter.state_size());
+    bytes += 8 * (n * n + n);
+  }
+  return bytes;
+}
+
 }  // namespace
 
 ScenarioEstimator::ScenarioEstimator(const EstimatorDef& def)
-    : def_(def), options_(def.scenario), slip_(def.odometry.contact_slip_sigma_rel) {
+    : ScenarioEstimator(def, kDefaultCheckpointBudgetBytes) {}
+
+ScenarioEstimator::ScenarioEstimator(const EstimatorDef& def, std::size_t checkpoint_budget_bytes)
+    : def_(def),
+      options_(def.scenario),
+      slip_(def.odometry.contact_slip_sigma_rel),
+      checkpoint_budget_bytes_(checkpoint_budget_bytes) {
   Validate(options_);
   def_.wall_init.min_spread_m = std::max(def_.wall_init.min_spread_m, options_.track_min_spread_m);
   branches_.emplace_back(MakeFilter(def, options_.max_incidence_rad),
@@ -84,6 +101,8 @@ void ScenarioEstimator::StartFromRoot(std::int64_t scan_index) {
   branches_.clear();
   root_odometer_m_ = odometer_m_;
   log_.clear();
+  checkpoints_.clear();
+  checkpoint_bytes_ = 0;
   beams_since_root_ = 0;
   std::erase_if(dropped_, [&](const auto& d) { return d.first < scan_index; });
 }
@@ -110,13 +129,30 @@ void ScenarioEstimator::ProcessScan(const std::vector<RangeReading>& scan,
   // state: it becomes the root that replays start from.
   const bool from_root = branches_.size() == 1;
   if (from_root) StartFromRoot(scan_index);
+  // A later replay may start here: the parents are kept, within the budget.
+  std::optional<Checkpoint> checkpoint;
+  if (!from_root) {
+    const std::size_t bytes = BranchSetBytes(branches_);
+    if (checkpoint_bytes_ + bytes <= checkpoint_budget_bytes_) {
+      checkpoint = Checkpoint{log_.size(), scan_index, odometer_m_, beams_since_root_, bytes, {}};
+    }
+  }
   log_.push_back(LoggedScan{scan, scan_index});
   const ScanBeams beams = SelectBeams(scan, scan_index);
   std::vector<ScenarioBranch>& parents = from_root ? root_ : branches_;
   const ScoredScan scored = ScoreChildren(parents, scan, beams, def_.robot.sensors.front(),
                                           options_, scenario_counters_);
-  std::vector<ScenarioBranch> next =
-      MakeBranches(parents, from_root, scored, scan, beams, scan_index);
+  std::vector<ScenarioBranch> next = MakeBranches(parents, from_root || checkpoint.has_value(),
+                                                  scored, scan, beams, scan_index);
+  if (checkpoint) {
+    checkpoint->branches = std::move(branches_);
+    checkpoint_bytes_ += checkpoint->bytes;
+    checkpoints_.push_back(std::move(*checkpoint));
+    ++scenario_counters_.checkpoints_kept;
+    scenario_counters_.checkpoint_bytes_max =
+        std::max(scenario_counters_.checkpoint_bytes_max,
+                 static_cast<std::int64_t>(checkpoint_bytes_));
+  }
   const double top = next.front().log_likelihood;
   for (ScenarioBranch& b : next) b.log_likelihood -= top;
   // Sequential commit: a leader far enough ahead of the runner-up takes the map.
@@ -131,7 +167,7 @@ void ScenarioEstimator::ProcessScan(const std::vector<RangeReading>& scan,
 }
 
 std::vector<ScenarioBranch> ScenarioEstimator::MakeBranches(
-    std::vector<ScenarioBranch>& parents, bool from_root, const ScoredScan& scored,
+    std::vector<ScenarioBranch>& parents, bool keep_parents, const ScoredScan& scored,
     const std::vector<RangeReading>& scan, const ScanBeams& beams, std::int64_t scan_index) {
   const TrackContext tracks{def_.wall_init, options_, odometer_m_};
   std::vector<int> uses(parents.size(), 0);
@@ -144,8 +180,8 @@ std::vector<ScenarioBranch> ScenarioEstimator::MakeBranches(
       --uses[child.parent];
       continue;
     }
-    // The last child of a non-root parent takes it over; the others copy.
-    ScenarioBranch nb = (--uses[child.parent] == 0 && !from_root)
+    // The last child of a parent not kept takes it over; the others copy.
+    ScenarioBranch nb = (--uses[child.parent] == 0 && !keep_parents)
                             ? std::move(parents[child.parent])
                             : parents[child.parent];
     MaterialiseChild(nb, child, scored, scan, beams, scan_index, tracks);
@@ -202,15 +238,37 @@ void ScenarioEstimator::DropAmbiguousBeamAndReplay() {
     dropped_.insert({disputed->scan, disputed->sensor});
     ++scenario_counters_.beams_dropped;
     ++scenario_counters_.replays;
-    std::vector<LogEntry> log = std::move(log_);
-    log_.clear();
-    branches_ = root_;
-    odometer_m_ = root_odometer_m_;
+    // The latest kept state before the disputed scan; none: the last committed state.
+    std::size_t from = checkpoints_.size();
+    while (from > 0 && checkpoints_[from - 1].scan_index > disputed->scan) --from;
+    std::vector<LogEntry> log;
+    if (from == 0) {
+      log = std::move(log_);
+      log_.clear();
+      checkpoints_.clear();
+      checkpoint_bytes_ = 0;
+      branches_ = root_;
+      odometer_m_ = root_odometer_m_;
+    } else {
+      Checkpoint& c = checkpoints_[from - 1];
+      ++scenario_counters_.replays_from_checkpoint;
+      log.assign(std::make_move_iterator(log_.begin() + static_cast<std::ptrdiff_t>(c.log_size)),
+                 std::make_move_iterator(log_.end()));
+      log_.erase(log_.begin() + static_cast<std::ptrdiff_t>(c.log_size), log_.end());
+      branches_ = std::move(c.branches);
+      odometer_m_ = c.odometer_m;
+      beams_since_root_ = c.beams_since_root;
+      for (std::size_t k = from - 1; k < checkpoints_.size(); ++k) {
+        checkpoint_bytes_ -= checkpoints_[k].bytes;
+      }
+      checkpoints_.resize(from - 1);
+    }
     for (const LogEntry& e : log) {
       if (const auto* p = std::get_if<LoggedPredict>(&e)) {
         PredictBranches(p->left, p->right, p->slip);
       } else {
         const auto& s = std::get<LoggedScan>(e);
+        ++scenario_counters_.scans_replayed;
         ProcessScan(s.scan, s.index);
       }
     }

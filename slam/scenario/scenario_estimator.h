@@ -8,10 +8,15 @@
 // maps agree (branch_merge.h). Commit (SPRT): a leader 6.9 ahead of the runner-up takes the
 // map; the decisions of its lineage become final. While several branches live, the beams
 // are undecided; when they stay so for 30 beams or 0.5 m of travel the first beam the
-// branches disagree on is dropped: the filter is replayed from the last committed state
-// without it.
+// branches disagree on is dropped and the scans from the one it belongs to are replayed
+// without it. The replay starts from the branch set kept before that scan (a checkpoint:
+// the parents of every scan since the last commit are kept instead of being consumed by
+// their children, within a memory budget), else from the last committed state; the scans
+// before the disputed one do not see the dropped beam, so either start gives the same
+// result.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -34,6 +39,11 @@ class ScenarioEstimator final : public Estimator {
  public:
   // Throws std::invalid_argument for a robot without sensors or options out of range.
   explicit ScenarioEstimator(const EstimatorDef& def);
+  // `checkpoint_budget_bytes` bounds the memory of the branch sets kept for replays (counted
+  // as 8·(n² + n) bytes per branch of state size n); 0 keeps none: every replay starts from
+  // the last committed state. Results do not depend on it, only the work.
+  ScenarioEstimator(const EstimatorDef& def, std::size_t checkpoint_budget_bytes);
+  static constexpr std::size_t kDefaultCheckpointBudgetBytes = std::size_t{64} << 20;
 
   std::string_view name() const override;
   void Predict(std::int32_t ticks_left, std::int32_t ticks_right) override;
@@ -68,6 +78,15 @@ class ScenarioEstimator final : public Estimator {
     std::int64_t index;
   };
   using LogEntry = std::variant<LoggedPredict, LoggedScan>;
+  // The estimator's state just before the scan at log_[log_size] (a non-root scan).
+  struct Checkpoint {
+    std::size_t log_size;
+    std::int64_t scan_index;
+    double odometer_m;
+    int beams_since_root;
+    std::size_t bytes;
+    std::vector<ScenarioBranch> branches;
+  };
 
   void PredictBranches(std::int32_t ticks_left, std::int32_t ticks_right,
                        const Eigen::Matrix2d& slip);
@@ -75,8 +94,9 @@ class ScenarioEstimator final : public Estimator {
   // The committed branch becomes the root that replays start from (moved, not copied).
   void StartFromRoot(std::int64_t scan_index);
   ScanBeams SelectBeams(const std::vector<RangeReading>& scan, std::int64_t scan_index);
-  // The survivors of `scored` as branches, best first, merged where their maps agree.
-  std::vector<ScenarioBranch> MakeBranches(std::vector<ScenarioBranch>& parents, bool from_root,
+  // The survivors of `scored` as branches, best first, merged where their maps agree. With
+  // `keep_parents` every child copies its parent; else a parent's last child takes it over.
+  std::vector<ScenarioBranch> MakeBranches(std::vector<ScenarioBranch>& parents, bool keep_parents,
                                            const ScoredScan& scored,
                                            const std::vector<RangeReading>& scan,
                                            const ScanBeams& beams, std::int64_t scan_index);
@@ -96,6 +116,9 @@ class ScenarioEstimator final : public Estimator {
   std::vector<LogEntry> log_;
   int beams_since_root_{0};
   std::set<std::pair<std::int64_t, int>> dropped_;  // (scan, sensor)
+  std::size_t checkpoint_budget_bytes_{kDefaultCheckpointBudgetBytes};
+  std::vector<Checkpoint> checkpoints_;  // scans since the root, oldest first (some may lack)
+  std::size_t checkpoint_bytes_{0};
 
   std::int64_t next_scan_index_{0};
   std::vector<BeamDecision> committed_;

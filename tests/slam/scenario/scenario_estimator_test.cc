@@ -18,35 +18,14 @@
 #include "slam/scenario/branch_merge.h"
 #include "slam/scenario/line_fusion.h"
 #include "slam/scenario/scenario_estimator.h"
+#include "tests/slam/scenario/constructed_scans.h"
 
 namespace irslam::slam::scenario {
 namespace {
 
-struct Segment {
-  Vec2 a, b;
-};
-
-// Distance along the ray o + t·u(β) to the nearest segment, if any.
-std::optional<double> CastRay(Vec2 o, double beam_rad, const std::vector<Segment>& walls) {
-  const Vec2 d = UnitVector(beam_rad);
-  std::optional<double> best;
-  for (const Segment& s : walls) {
-    const Vec2 e = s.b - s.a;
-    const double denom = Cross(d, e);
-    if (std::abs(denom) < 1e-12) continue;
-    const double t = Cross(s.a - o, e) / denom;
-    const double v = Cross(s.a - o, d) / denom;
-    if (t > 0.0 && v >= 0.0 && v <= 1.0 && (!best || t < *best)) best = t;
-  }
-  return best;
-}
-
-// One motion command of the constructed run: travel ds and turn dθ per encoder step.
-struct Leg {
-  int steps;
-  double ds_m;
-  double dtheta_rad;
-};
+using constructed::CastRay;
+using constructed::Leg;
+using constructed::Segment;
 
 struct ConstructedRun {
   std::vector<Segment> walls;
