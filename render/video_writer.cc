@@ -1,7 +1,6 @@
 #include "render/video_writer.h"
 
 #include <fcntl.h>
-#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/pipe_write.h"
 #include "render/render_error.h"
 
 extern char** environ;
@@ -115,36 +115,6 @@ Child Spawn(const std::vector<std::string>& args, bool capture_stderr) {
   return {pid, in[1], capture_stderr ? err[0] : -1};
 }
 
-// Writes everything, with SIGPIPE blocked in this thread so a dead reader yields EPIPE
-// instead of killing the process. Returns false on failure (errno set).
-bool WriteAll(int fd, const unsigned char* data, std::size_t n) {
-  sigset_t pipe_set, old;
-  sigemptyset(&pipe_set);
-  sigaddset(&pipe_set, SIGPIPE);
-  pthread_sigmask(SIG_BLOCK, &pipe_set, &old);
-  bool ok = true;
-  int saved_errno = 0;
-  while (n > 0) {
-    const ssize_t w = write(fd, data, n);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      ok = false;
-      saved_errno = errno;
-      break;
-    }
-    data += w;
-    n -= static_cast<std::size_t>(w);
-  }
-  if (!ok && saved_errno == EPIPE) {
-    // Consume the SIGPIPE this write raised so it does not fire when unblocked.
-    const timespec zero{0, 0};
-    sigtimedwait(&pipe_set, nullptr, &zero);
-  }
-  pthread_sigmask(SIG_SETMASK, &old, nullptr);
-  errno = saved_errno;
-  return ok;
-}
-
 // Waits for the child; returns its exit status, or 128 + signal when it was killed.
 int Wait(pid_t pid) {
   int status = 0;
@@ -183,7 +153,7 @@ void VideoWriter::CheckFfmpeg(const std::string& ffmpeg, VideoFormat format) {
   std::vector<unsigned char> frame(PipeFrameBytes(format, kSize, kSize));
   for (std::size_t i = 0; i < frame.size(); ++i) frame[i] = static_cast<unsigned char>(i * 7);
   bool wrote = true;
-  for (int k = 0; k < 2 && wrote; ++k) wrote = WriteAll(child.stdin_fd, frame.data(), frame.size());
+  for (int k = 0; k < 2 && wrote; ++k) wrote = WriteAllToPipe(child.stdin_fd, frame.data(), frame.size());
   close(child.stdin_fd);
   std::string message;
   char buf[512];
@@ -283,9 +253,9 @@ void VideoWriter::WriterLoop() {
     bool ok = true;
     if (format_ == VideoFormat::kMp4) {
       ConvertChanged(rgb);
-      ok = WriteAll(stdin_fd_, yuv_.data(), yuv_.size());
+      ok = WriteAllToPipe(stdin_fd_, yuv_.data(), yuv_.size());
     } else {
-      ok = WriteAll(stdin_fd_, rgb.data(), rgb.size());
+      ok = WriteAllToPipe(stdin_fd_, rgb.data(), rgb.size());
     }
     const int e = errno;
     {
