@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/angle.h"
+#include "slam/motion_model.h"
 
 namespace irslam::app {
 
@@ -36,6 +37,30 @@ std::vector<CalibrationWindowError> OdometryWindowErrors(const worlds::RobotDef&
   OdometryIntervals intervals(robot);
   for (const StepRecord& s : run.steps) intervals.Add(s);
   return intervals.WindowErrors(window_s, remove_wheel_bias);
+}
+
+void AddInterval(CalibrationWindowError& left, CalibrationWindowError& right, double u_left,
+                 double u_right, double e_left, double e_right) {
+  const double turn = slam::TurningCounts(u_left, u_right);
+  const double sign = slam::WheelRotationSign(u_left, u_right);
+  const double ul = std::abs(u_left), ur = std::abs(u_right);
+  for (int w = 0; w < 2; ++w) {
+    CalibrationWindowError& x = w == 0 ? left : right;
+    const double u = w == 0 ? ul : ur;
+    x.error_counts += w == 0 ? e_left : e_right;
+    x.sum_abs_u += u;
+    x.sum_u2 += u * u;
+    x.sum_turn += turn;
+    x.sum_turn2 += turn * turn;
+    x.sum_abs_u_turn += u * turn;
+    x.pair_uu += sign * ul * ur;
+    x.pair_ut += sign * turn * (ul + ur);
+    x.pair_u += sign * (ul + ur);
+    x.pair_t2 += sign * turn * turn;
+    x.pair_t += sign * turn;
+    x.pair_n += sign;
+    ++x.intervals;
+  }
 }
 
 std::vector<CalibrationWindowError> OdometryIntervals::WindowErrors(double window_s,
@@ -70,25 +95,7 @@ std::vector<CalibrationWindowError> OdometryIntervals::WindowErrors(double windo
   std::vector<CalibrationWindowError> out;
   CalibrationWindowError window[2];
   for (std::size_t i = 0; i < u.size(); ++i) {
-    const double turn = 0.5 * std::abs(u[i][1] - u[i][0]);
-    const double ul = std::abs(u[i][0]), ur = std::abs(u[i][1]);
-    const double sign = (u[i][0] * u[i][1] > 0.0) ? 1.0 : (u[i][0] * u[i][1] < 0.0 ? -1.0 : 0.0);
-    for (int w = 0; w < 2; ++w) {
-      CalibrationWindowError& x = window[w];
-      x.error_counts += e[i][w];
-      x.sum_abs_u += std::abs(u[i][w]);
-      x.sum_u2 += u[i][w] * u[i][w];
-      x.sum_turn += turn;
-      x.sum_turn2 += turn * turn;
-      x.sum_abs_u_turn += std::abs(u[i][w]) * turn;
-      x.pair_uu += sign * ul * ur;
-      x.pair_ut += sign * turn * (ul + ur);
-      x.pair_u += sign * (ul + ur);
-      x.pair_t2 += sign * turn * turn;
-      x.pair_t += sign * turn;
-      x.pair_n += sign;
-      ++x.intervals;
-    }
+    AddInterval(window[0], window[1], u[i][0], u[i][1], e[i][0], e[i][1]);
     if (window[0].intervals == per_window) {
       out.push_back(window[0]);
       out.push_back(window[1]);

@@ -45,6 +45,12 @@ struct CalibrationWindowError {
   double pair_n{0.0};          // Σ s
 };
 
+// Adds one encoder interval (measured counts u, errors e = u − u_true, per wheel) to a
+// (left, right) pair of windows: the sums WindowVariance and WindowCrossVariance need, with
+// t and s as the motion model defines them (slam::TurningCounts, slam::WheelRotationSign).
+void AddInterval(CalibrationWindowError& left, CalibrationWindowError& right, double u_left,
+                 double u_right, double e_left, double e_right);
+
 // Each encoder interval's measured counts u and error e = u − u_true per wheel, gathered one
 // step at a time (a run that streams its steps keeps 32 bytes of each instead of the step).
 // With `skip_contact` the intervals with the bumper pressed are left out: for a filter that

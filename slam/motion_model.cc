@@ -50,14 +50,13 @@ Eigen::Matrix<double, 3, 2> MotionJacobianCounts(const Eigen::Vector3d& pose,
 
 Eigen::Matrix2d OdometryCovariance(double counts_left, double counts_right,
                                    const OdometryNoise& noise) {
-  const double turn = noise.c_u * 0.5 * std::abs(counts_right - counts_left);
-  const double sigma_left = noise.a_u * std::abs(counts_left) + turn + noise.b_u;
-  const double sigma_right = noise.a_u * std::abs(counts_right) + turn + noise.b_u;
+  const double turn = TurningCounts(counts_left, counts_right);
+  const double sigma_left = EncoderSigma(counts_left, turn, noise);
+  const double sigma_right = EncoderSigma(counts_right, turn, noise);
   // Slip follows each wheel's direction of rotation: the errors correlate with the sign of
   // u_L u_R (none while a wheel stands).
-  const double product = counts_left * counts_right;
-  const double sign = product > 0.0 ? 1.0 : (product < 0.0 ? -1.0 : 0.0);
-  const double covariance = sign * noise.correlation * sigma_left * sigma_right;
+  const double covariance =
+      WheelRotationSign(counts_left, counts_right) * noise.correlation * sigma_left * sigma_right;
   Eigen::Matrix2d Q;
   Q << sigma_left * sigma_left, covariance, covariance, sigma_right * sigma_right;
   return Q;

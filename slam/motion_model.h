@@ -16,6 +16,8 @@
 //     wheel's direction of rotation).
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 
 #include "slam/robot_model.h"
@@ -45,7 +47,23 @@ Eigen::Matrix<double, 3, 2> MotionJacobianCounts(const Eigen::Vector3d& pose,
                                                  double counts_left, double counts_right,
                                                  const RobotModel& robot);
 
-// Q = diag(σ_uL², σ_uR²) in counts².
+// The noise model's two per-interval quantities, shared with the calibration that fits it
+// (apps/odometry_calibration.h): the turning counts t = |u_R − u_L|/2 (a pivot in place:
+// t = |u|) and s = sgn(u_L u_R), the sign of the wheels' error correlation (0 while a wheel
+// stands).
+inline double TurningCounts(double counts_left, double counts_right) {
+  return 0.5 * std::abs(counts_right - counts_left);
+}
+inline double WheelRotationSign(double counts_left, double counts_right) {
+  const double product = counts_left * counts_right;
+  return product > 0.0 ? 1.0 : (product < 0.0 ? -1.0 : 0.0);
+}
+// σ_u = a_u |u| + c_u t + b_u of one wheel's counts u in an interval turning by t.
+inline double EncoderSigma(double counts, double turning_counts, const OdometryNoise& noise) {
+  return noise.a_u * std::abs(counts) + noise.c_u * turning_counts + noise.b_u;
+}
+
+// Q = [[σ_uL², ρ s σ_uL σ_uR], [ρ s σ_uL σ_uR, σ_uR²]] in counts².
 Eigen::Matrix2d OdometryCovariance(double counts_left, double counts_right,
                                    const OdometryNoise& noise);
 

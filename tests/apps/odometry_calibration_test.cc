@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "apps/odometry_calibration.h"
+#include "slam/motion_model.h"
 #include "core/random.h"
 #include "worlds/world_loader.h"
 
@@ -131,7 +132,7 @@ TEST(OdometryCalibrationTest, FitRecoversThePerTurnTermAndThePivotsCorrelation) 
     double ul = speed, ur = speed;
     if (k % 3 == 1) ur = 0.5 * speed;           // a curve
     if (k % 3 == 2) ul = -speed;                // a pivot
-    // Through OdometryIntervals' own window sums: one interval repeated, errors drawn.
+    // Through the calibration's own window sums: one interval repeated, errors drawn.
     CalibrationWindowError left, right;
     for (int i = 0; i < 50; ++i) {
       const double t = 0.5 * std::abs(ur - ul);
@@ -140,22 +141,7 @@ TEST(OdometryCalibrationTest, FitRecoversThePerTurnTermAndThePivotsCorrelation) 
       const double g1 = rng.Gaussian(), g2 = rng.Gaussian();
       const double el = sl * g1;
       const double er = sr * (s * rho * g1 + std::sqrt(1.0 - rho * rho) * g2);
-      for (CalibrationWindowError* w : {&left, &right}) {
-        const double u = (w == &left) ? std::abs(ul) : std::abs(ur);
-        w->error_counts += (w == &left) ? el : er;
-        w->sum_abs_u += u;
-        w->sum_u2 += u * u;
-        w->sum_turn += t;
-        w->sum_turn2 += t * t;
-        w->sum_abs_u_turn += u * t;
-        w->pair_uu += s * std::abs(ul) * std::abs(ur);
-        w->pair_ut += s * t * (std::abs(ul) + std::abs(ur));
-        w->pair_u += s * (std::abs(ul) + std::abs(ur));
-        w->pair_t2 += s * t * t;
-        w->pair_t += s * t;
-        w->pair_n += s;
-        ++w->intervals;
-      }
+      AddInterval(left, right, ul, ur, el, er);
     }
     windows.push_back(left);
     windows.push_back(right);
@@ -165,6 +151,31 @@ TEST(OdometryCalibrationTest, FitRecoversThePerTurnTermAndThePivotsCorrelation) 
   EXPECT_NEAR(fit.noise.c_u, c, 0.25 * c);
   EXPECT_NEAR(fit.noise.correlation, rho, 0.06);
   EXPECT_NEAR(fit.mean_normalised_error, 1.0, 0.06);
+}
+
+TEST(OdometryCalibrationTest, WindowVariancesAreTheMotionModelsCovarianceSummed) {
+  // The calibration fits the filter's own model: a window's variance and cross variance, built
+  // from its sums, must be Σ Q_LL, Σ Q_RR and Σ Q_LR / ρ of slam::OdometryCovariance over its
+  // intervals — straight, backwards, curving, pivoting and with a wheel standing.
+  slam::OdometryNoise noise;
+  noise.a_u = 0.021;
+  noise.b_u = 0.0066;
+  noise.c_u = 0.15;
+  noise.correlation = 0.53;
+  const double intervals[][2] = {{3.0, 3.0}, {-2.0, -2.5}, {4.0, 1.0}, {-3.0, 3.0}, {0.0, 2.0}, {2.0, -0.5}};
+  CalibrationWindowError left, right;
+  double q_ll = 0.0, q_rr = 0.0, q_lr = 0.0;
+  for (const auto& u : intervals) {
+    AddInterval(left, right, u[0], u[1], 0.0, 0.0);
+    const Eigen::Matrix2d Q = slam::OdometryCovariance(u[0], u[1], noise);
+    q_ll += Q(0, 0);
+    q_rr += Q(1, 1);
+    q_lr += Q(0, 1);
+  }
+  EXPECT_NEAR(WindowVariance(left, noise.a_u, noise.b_u, noise.c_u), q_ll, 1e-12);
+  EXPECT_NEAR(WindowVariance(right, noise.a_u, noise.b_u, noise.c_u), q_rr, 1e-12);
+  EXPECT_NEAR(noise.correlation * WindowCrossVariance(left, noise.a_u, noise.b_u, noise.c_u), q_lr, 1e-12);
+  EXPECT_NEAR(noise.correlation * WindowCrossVariance(right, noise.a_u, noise.b_u, noise.c_u), q_lr, 1e-12);
 }
 
 }  // namespace
