@@ -137,32 +137,29 @@ void CoverageEvaluator::Add(const StepRecord& s) {
   // Per whole second of the run: new floor, bump onsets, time pressed, in-place turning (the times are
   // increasing, so a step's second is never past the last one's: the bins only grow).
   const auto bin = static_cast<std::size_t>(std::max(0.0, std::floor(s.time_s - 1e-9)));
-  if (bin >= new_m2_.size()) {
-    new_m2_.resize(bin + 1, 0.0);
-    pivot_s_.resize(bin + 1, 0.0);
-    pressed_s_.resize(bin + 1, 0.0);
-    bumps_.resize(bin + 1, 0);
-  }
-  new_m2_[bin] += tracker_.Visit(s.truth.translation());
+  if (bin >= seconds_.size()) seconds_.resize(bin + 1);
+  SecondBin& second = seconds_[bin];
+  second.new_m2 += tracker_.Visit(s.truth.translation());
   const double f = tracker_.fraction();
   if (!m_.time_to_50_s && f >= 0.5) m_.time_to_50_s = s.time_s;
   if (!m_.time_to_90_s && f >= 0.9) m_.time_to_90_s = s.time_s;
   if (s.bumper && !was_bumped_) {
-    ++bumps_[bin];
+    ++second.bump_onsets;
     ++bump_total_;
   }
   was_bumped_ = s.bumper;
   if (started_) {
     const double dt = s.time_s - last_time_s_;
     if (dt > 0.0) {
+      const std::int64_t dt_us = std::llround(dt * 1e6);
       if (s.bumper) {  // held over the interval that ends with this step
-        pressed_s_[bin] += dt;
+        second.pressed_us += dt_us;
         m_.bumper_pressed_s += dt;
       }
       const double speed = Distance(s.truth.translation(), last_truth_.translation()) / dt;
       const double turn = std::abs(WrapAngle(s.truth.theta_rad - last_truth_.theta_rad)) / dt;
       if (speed < traps_.pivot_max_speed_m_s && turn > traps_.pivot_min_turn_rad_s) {
-        pivot_s_[bin] += dt;
+        second.pivot_us += dt_us;
         m_.in_place_turning_s += dt;
       }
     }
@@ -177,38 +174,34 @@ CoverageMetrics CoverageEvaluator::Finish(CoverageGrid* grid) const {
   const TrapWindowDef& traps = traps_;
   const double duration_s = started_ ? last_time_s_ : 0.0;
   const auto seconds = static_cast<std::size_t>(std::ceil(duration_s)) + 1;
-  std::vector<double> new_m2 = new_m2_, pivot_s = pivot_s_, pressed_s = pressed_s_;
-  std::vector<int> bumps = bumps_;
-  new_m2.resize(std::max(seconds, new_m2.size()), 0.0);
-  pivot_s.resize(new_m2.size(), 0.0);
-  pressed_s.resize(new_m2.size(), 0.0);
-  bumps.resize(new_m2.size(), 0);
+  std::vector<SecondBin> bins = seconds_;
+  bins.resize(std::max(seconds, bins.size()));
   m.floor_coverage_fraction = tracker_.fraction();
   m.bumps_per_minute = duration_s > 0.0 ? bump_total_ / (duration_s / 60.0) : 0.0;
 
   // Sliding windows of whole seconds.
   const auto w = static_cast<std::size_t>(std::llround(traps.window_s));
+  const std::int64_t pressed_us = std::llround(traps.pressed_s * 1e6);
+  const std::int64_t pivot_us = std::llround(traps.pivot_s * 1e6);
   double trapped_until = -1.0;
   if (w > 0 && seconds > w) {
-    double win_new = 0.0, win_pivot = 0.0, win_pressed = 0.0;
-    int win_bumps = 0;
+    SecondBin window;
     for (std::size_t k = 0; k < seconds; ++k) {
-      win_new += new_m2[k];
-      win_pivot += pivot_s[k];
-      win_pressed += pressed_s[k];
-      win_bumps += bumps[k];
+      window.new_m2 += bins[k].new_m2;
+      window.pivot_us += bins[k].pivot_us;
+      window.pressed_us += bins[k].pressed_us;
+      window.bump_onsets += bins[k].bump_onsets;
       if (k >= w) {
-        win_new -= new_m2[k - w];
-        win_pivot -= pivot_s[k - w];
-        win_pressed -= pressed_s[k - w];
-        win_bumps -= bumps[k - w];
+        window.new_m2 -= bins[k - w].new_m2;
+        window.pivot_us -= bins[k - w].pivot_us;
+        window.pressed_us -= bins[k - w].pressed_us;
+        window.bump_onsets -= bins[k - w].bump_onsets;
       }
       if (k + 1 < w || static_cast<double>(k + 1) > duration_s + 1e-9) continue;
-      if (!(win_new < traps.min_new_floor_m2)) continue;
+      if (!(window.new_m2 < traps.min_new_floor_m2)) continue;
       ++m.low_gain_windows;
-      // (the sums over 60 bins of steps' dt: a hair under their exact total at times)
-      const bool busy = win_bumps >= traps.bumps || win_pressed >= traps.pressed_s - 1e-9 ||
-                        win_pivot >= traps.pivot_s;
+      const bool busy = window.bump_onsets >= traps.bumps || window.pressed_us >= pressed_us ||
+                        window.pivot_us >= pivot_us;
       if (!busy) continue;
       const double start = static_cast<double>(k + 1 - w), end = static_cast<double>(k + 1);
       ++m.trap_windows;

@@ -122,8 +122,15 @@ class CoverageEvaluator {
   TrapWindowDef traps_;
   CoverageTracker tracker_;
   CoverageMetrics m_;
-  std::vector<double> new_m2_, pivot_s_, pressed_s_;
-  std::vector<int> bumps_;
+  // One whole second of the run. Times are whole microseconds, so that a window's sum is its
+  // exact total (a sum of 60 seconds' doubles falls a hair under it at times).
+  struct SecondBin {
+    double new_m2{0.0};
+    std::int64_t pivot_us{0};
+    std::int64_t pressed_us{0};
+    int bump_onsets{0};
+  };
+  std::vector<SecondBin> seconds_;
   int bump_total_{0};
   bool was_bumped_{false};
   bool started_{false};

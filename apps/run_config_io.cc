@@ -126,6 +126,8 @@ const std::vector<Field>& Schema() {
     f.push_back(Number("controller.vacuum.edge_distance_m",
                        [](RunConfig& c) -> double& { return c.controller.vacuum.edge_distance_m; }, 0.1, 0.6,
                        "the vacuum's edge-cleaning distance in metres"));
+    f.push_back(Flag("controller.vacuum.react_to_held_bumper",
+                     [](RunConfig& c) -> bool& { return c.controller.vacuum.react_to_held_bumper; }));
     f.push_back(Number("controller.speed_m_s", [](RunConfig& c) -> double& { return c.controller.speed_m_s; },
                        0.02, 0.3, "cruise speed in m/s"));
     f.push_back({"controller.script", [](const RunConfig& c) { return ScriptToJson(c.controller.script); },

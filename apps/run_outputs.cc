@@ -95,6 +95,7 @@ std::string MetricsToJson(const RunMetrics& m) {
   j["trapped_s"] = Round(c.trapped_s, 2);
   j["first_trap_s"] = optional_time(c.first_trap_s);
   j["in_place_turning_s"] = Round(c.in_place_turning_s, 2);
+  j["bumper_pressed_s"] = Round(c.bumper_pressed_s, 2);
   j["odometry"] = TrajectoryJson(m.odometry);
   if (m.slam) {
     ordered_json out;

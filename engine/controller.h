@@ -40,7 +40,8 @@ struct VacuumDef {
   // pressed, the escape's forward retrace backs off). false: the vacuum reacts to bump onsets
   // only, as it did before 3433994, and so, wedged, keeps turning its wheels against the
   // obstacle; tests/apps/consistency_test.cc drives it to put the estimator's contact slip
-  // model to the test. Library only: config.json does not record it (always true there).
+  // model to the test. config.json: controller.vacuum.react_to_held_bumper (no flag of its own;
+  // `--set controller.vacuum.react_to_held_bumper=false`).
   bool react_to_held_bumper{true};
 };
 

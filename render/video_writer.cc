@@ -1,8 +1,6 @@
 #include "render/video_writer.h"
 
 #include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,10 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "core/child_process.h"
 #include "core/pipe_write.h"
 #include "render/render_error.h"
-
-extern char** environ;
 
 namespace irslam::render {
 namespace {
@@ -68,62 +65,23 @@ std::vector<std::string> FfmpegArgs(const std::string& ffmpeg, VideoFormat forma
   return a;
 }
 
-struct Child {
-  pid_t pid{-1};
-  int stdin_fd{-1};
-  int stderr_fd{-1};  // when captured
-};
-
 // Starts the program with a pipe on its stdin, stdout to /dev/null and stderr either
-// inherited or captured. Throws RenderError when it cannot be started.
+// inherited or captured, in a process group of its own (core/child_process.h: Ctrl-C reaches
+// irslam alone, which stops and closes the pipe). Throws RenderError when it cannot be started.
 Child Spawn(const std::vector<std::string>& args, bool capture_stderr) {
-  int in[2] = {-1, -1}, err[2] = {-1, -1};
-  if (pipe2(in, O_CLOEXEC) != 0) throw RenderError("video: pipe() failed");
-  if (capture_stderr && pipe2(err, O_CLOEXEC) != 0) {
-    close(in[0]);
-    close(in[1]);
-    throw RenderError("video: pipe() failed");
+  ChildOptions options;
+  options.stdout_to_null = true;
+  options.capture_stderr = capture_stderr;
+  options.own_process_group = true;
+  const SpawnResult r = SpawnWithStdinPipe(args, options);
+  if (r.failure == SpawnResult::Failure::kPipe) {
+    throw RenderError(std::string("video: pipe() failed: ") + std::strerror(r.error));
   }
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, in[0], STDIN_FILENO);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  if (capture_stderr) posix_spawn_file_actions_adddup2(&actions, err[1], STDERR_FILENO);
-
-  std::vector<char*> argv;
-  for (const std::string& s : args) argv.push_back(const_cast<char*>(s.c_str()));
-  argv.push_back(nullptr);
-  // A process group of its own: Ctrl-C at a terminal goes to irslam alone, which stops and
-  // closes the pipe, rather than to ffmpeg too, which would stop reading mid-frame while
-  // irslam's write waits on the pipe.
-  posix_spawnattr_t attributes;
-  posix_spawnattr_init(&attributes);
-  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
-  posix_spawnattr_setpgroup(&attributes, 0);
-  pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, argv[0], &actions, &attributes, argv.data(), environ);
-  posix_spawnattr_destroy(&attributes);
-  posix_spawn_file_actions_destroy(&actions);
-  close(in[0]);
-  if (capture_stderr) close(err[1]);
-  if (rc != 0) {
-    close(in[1]);
-    if (capture_stderr) close(err[0]);
-    throw RenderError("video: cannot run '" + args[0] + "': " + std::strerror(rc) +
+  if (!r.ok()) {
+    throw RenderError("video: cannot run '" + args[0] + "': " + std::strerror(r.error) +
                       " (is ffmpeg installed and on PATH? Debian: apt-get install ffmpeg)");
   }
-  return {pid, in[1], capture_stderr ? err[0] : -1};
-}
-
-// Waits for the child; returns its exit status, or 128 + signal when it was killed.
-int Wait(pid_t pid) {
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
-  }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return -1;
+  return r.child;
 }
 
 std::string Lower(std::string s) {
@@ -164,7 +122,7 @@ void VideoWriter::CheckFfmpeg(const std::string& ffmpeg, VideoFormat format) {
     if (message.size() < 4000) message.append(buf, static_cast<std::size_t>(r));
   }
   close(child.stderr_fd);
-  const int status = Wait(child.pid);
+  const int status = WaitForChild(child.pid);
   if (status != 0 || !wrote) {
     while (!message.empty() && std::isspace(static_cast<unsigned char>(message.back()))) {
       message.pop_back();
@@ -366,7 +324,7 @@ int VideoWriter::Finish() {
   }
   int status = 0;
   if (pid_ > 0) {
-    status = Wait(pid_);
+    status = WaitForChild(pid_);
     pid_ = -1;
   }
   return status;

@@ -142,6 +142,32 @@ TEST(CoverageTest, PressingOnWedgedInOnePlaceIsATrapWindowAndPressingAlongNewFlo
   EXPECT_GT(c.bumper_pressed_s, 0.99 * rows.back().time_s);
 }
 
+TEST(CoverageTest, FifteenSecondsOfTurningInPlaceMakeAWindowBusyToTheStep) {
+  const worlds::World world = Rectangle();
+  // 120 s at 100 Hz in one place, turning at 1 rad/s after t = 45 s: the first window
+  // [0, 60] holds exactly 15 s of turning (1500 steps), the rule's threshold, so every
+  // window s = 0 … 60 is busy (the rule's times are summed in whole microseconds, so a
+  // window that holds the threshold exactly meets it).
+  auto turning_after = [](double t0) {
+    std::vector<StepRecord> steps;
+    for (int k = 0; k <= 12000; ++k) {
+      const double t = 0.01 * k;
+      steps.push_back(At(t, {1.0, 1.0}, std::max(0.0, t - t0), false));
+    }
+    return steps;
+  };
+  const CoverageMetrics a = EvaluateCoverage(world, turning_after(45.0));
+  EXPECT_NEAR(a.in_place_turning_s, 75.0, 1e-6);
+  EXPECT_EQ(a.trap_windows, 61);
+  ASSERT_TRUE(a.first_trap_s);
+  EXPECT_EQ(*a.first_trap_s, 0.0);
+  // Turning after t = 46 s: 14 s in [0, 60] (not busy), 15 s in [1, 61]: windows s = 1 … 60.
+  const CoverageMetrics b = EvaluateCoverage(world, turning_after(46.0));
+  EXPECT_EQ(b.trap_windows, 60);
+  ASSERT_TRUE(b.first_trap_s);
+  EXPECT_EQ(*b.first_trap_s, 1.0);
+}
+
 TEST(CoverageTest, BumpingAcrossAFinishedRoomIsATrapWindowAndGlidingAcrossItIsNot) {
   // The rows twice. The second pass finds no new floor: bumping every 10 s while it does
   // is what the issue calls a trap (wherever the robot is); driving the rows again without

@@ -20,6 +20,7 @@ RunConfigFile Example() {
   f.config.duration_s = 33.5;
   f.config.controller.kind = "bounce";
   f.config.controller.speed_m_s = 0.15;
+  f.config.controller.vacuum.react_to_held_bumper = false;
   f.config.estimator = EstimatorKind::kEkf;
   f.config.association = AssociationKind::kScenario;
   f.config.odometry_noise = slam::OdometryNoise{0.031, 0.007};
@@ -47,6 +48,7 @@ TEST(RunConfigIoTest, EveryKeyReadsBackToTheSameConfiguration) {
   EXPECT_EQ(back.config.estimator, EstimatorKind::kEkf);
   EXPECT_EQ(back.config.scenario.max_branches, 3);
   EXPECT_EQ(back.config.wall_init.min_samples, 9);
+  EXPECT_FALSE(back.config.controller.vacuum.react_to_held_bumper);
   ASSERT_TRUE(back.config.odometry_noise.has_value());
   EXPECT_EQ(back.config.odometry_noise->b_u, 0.007);
   EXPECT_EQ(back.config.odometry_noise->c_u, 0.15);
