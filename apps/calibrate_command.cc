@@ -9,6 +9,7 @@ namespace irslam::app {
 
 int CalibrateOdometryCommand(const CalibrateOptions& o) {
   std::vector<CalibrationWindowError> windows;
+  std::vector<ContactEpisodeError> episodes;
   for (const std::string& path : o.world_paths) {
     const worlds::World world = worlds::LoadWorld(path);
     for (const std::string& controller : o.controllers) {
@@ -28,15 +29,25 @@ int CalibrateOdometryCommand(const CalibrateOptions& o) {
               StepStorage::kStream);
           const auto w = intervals.WindowErrors(o.window_s, o.remove_wheel_bias);
           windows.insert(windows.end(), w.begin(), w.end());
+          const auto c = intervals.ContactEpisodes();
+          episodes.insert(episodes.end(), c.begin(), c.end());
         }
       }
     }
   }
   const OdometryCalibration cal = FitOdometryNoise(windows, o.fit_turn);
   std::printf("{\n  \"a_u\": %.4f,\n  \"b_u\": %.4f,\n  \"c_u\": %.4f,\n  \"correlation\": %.3f,\n  \"windows\": %d,\n  \"window_s\": %.3f,\n"
-              "  \"mean_log_likelihood\": %.4f,\n  \"mean_normalised_error\": %.4f\n}\n",
+              "  \"mean_log_likelihood\": %.4f,\n  \"mean_normalised_error\": %.4f",
               cal.noise.a_u, cal.noise.b_u, cal.noise.c_u, cal.noise.correlation, cal.windows, o.window_s, cal.mean_log_likelihood,
               cal.mean_normalised_error);
+  if (!o.skip_contact) {
+    // The contact slip model's σ_s and ρ (slam/contact_slip.h) from the bump episodes.
+    const ContactSlipFit slip = FitContactSlip(episodes);
+    std::printf(",\n  \"contact_episodes\": %zu,\n  \"contact_episodes_used\": %d,\n"
+                "  \"contact_slip_sigma_rel\": %.3f,\n  \"contact_slip_correlation\": %.3f",
+                episodes.size(), slip.episodes, slip.sigma_rel, slip.correlation);
+  }
+  std::printf("\n}\n");
   return 0;
 }
 

@@ -92,6 +92,11 @@ void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
   Bind(sub, o, "--contact-slip", [](RunConfig& c) -> double& { return c.contact_slip_sigma_rel; },
        "Relative sigma of the wheels' counts while the bumper is pressed (one scale error per contact episode; 0: not modelled)")
       ->check(NumberIn(kContactSlipBounds))->capture_default_str();
+  Bind(sub, o, "--contact-slip-correlation", [](RunConfig& c) -> double& { return c.contact_slip_correlation; },
+       "Correlation of the two wheels' contact slip (1: both slip together, pinned head-on; 0: independent)")
+      ->check(NumberIn(kContactSlipCorrelationBounds))->capture_default_str();
+  BindFlag(sub, o, "--model-quantisation", [](RunConfig& c) -> bool& { return c.model_quantisation; },
+           "The estimator reports the encoder counts' quantisation (floors of the wheel angles) with the pose covariance");
   BindFlag(sub, o, "--model-spot", [](RunConfig& c) -> bool& { return c.model_spot; },
            "The estimator models the IR spot (nearest of its fan of rays) instead of one ray");
   sub->add_option("--odometry-noise", o.odometry_noise,

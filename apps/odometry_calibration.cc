@@ -29,6 +29,55 @@ void OdometryIntervals::Add(const StepRecord& s) {
   const double true_right = (ds + 0.5 * robot_.wheel_base_m * dtheta) * counts_per_m_;
   u_.push_back({static_cast<double>(s.ticks_left), static_cast<double>(s.ticks_right)});
   e_.push_back({s.ticks_left - true_left, s.ticks_right - true_right});
+  pressed_.push_back(s.bumper ? 1 : 0);
+}
+
+std::vector<ContactEpisodeError> OdometryIntervals::ContactEpisodes() const {
+  std::vector<ContactEpisodeError> out;
+  bool open = false;
+  for (std::size_t i = 0; i < u_.size(); ++i) {
+    if (!pressed_[i]) {
+      open = false;
+      continue;
+    }
+    if (!open) out.emplace_back();
+    open = true;
+    ContactEpisodeError& ep = out.back();
+    for (int w = 0; w < 2; ++w) {
+      ep.error_counts[w] += e_[i][w];
+      ep.sum_abs_u[w] += std::abs(u_[i][w]);
+      ep.sum_u[w] += u_[i][w];
+    }
+    ++ep.intervals;
+  }
+  return out;
+}
+
+ContactSlipFit FitContactSlip(const std::vector<ContactEpisodeError>& episodes, double min_counts) {
+  ContactSlipFit fit;
+  double sum_ratio2 = 0.0;
+  for (const ContactEpisodeError& ep : episodes) {
+    if (ep.sum_abs_u[0] < min_counts || ep.sum_abs_u[1] < min_counts) continue;
+    for (int w = 0; w < 2; ++w) {
+      const double ratio = ep.error_counts[w] / ep.sum_abs_u[w];
+      sum_ratio2 += ratio * ratio;
+    }
+    ++fit.episodes;
+  }
+  if (fit.episodes == 0) return fit;
+  fit.sigma_rel = std::sqrt(sum_ratio2 / (2.0 * fit.episodes));
+  if (fit.sigma_rel <= 0.0) return fit;
+  double zc = 0.0, cc = 0.0;
+  for (const ContactEpisodeError& ep : episodes) {
+    if (ep.sum_abs_u[0] < min_counts || ep.sum_abs_u[1] < min_counts) continue;
+    const double zl = ep.error_counts[0] / (fit.sigma_rel * ep.sum_abs_u[0]);
+    const double zr = ep.error_counts[1] / (fit.sigma_rel * ep.sum_abs_u[1]);
+    const double c = ep.sum_u[0] * ep.sum_u[1] / (ep.sum_abs_u[0] * ep.sum_abs_u[1]);
+    zc += zl * zr * c;
+    cc += c * c;
+  }
+  if (cc > 0.0) fit.correlation = std::clamp(zc / cc, -1.0, 1.0);
+  return fit;
 }
 
 std::vector<CalibrationWindowError> OdometryWindowErrors(const worlds::RobotDef& robot,

@@ -51,6 +51,14 @@ struct CalibrationWindowError {
 void AddInterval(CalibrationWindowError& left, CalibrationWindowError& right, double u_left,
                  double u_right, double e_left, double e_right);
 
+// One contact episode (consecutive intervals with the bumper pressed): per wheel the summed
+// count error E, U = Σ |u| and S = Σ u — what the contact slip model describes
+// (slam/contact_slip.h): E ~ N(0, σ_s² [[U_L², ρ S_L S_R], [ρ S_L S_R, U_R²]]).
+struct ContactEpisodeError {
+  std::array<double, 2> error_counts{}, sum_abs_u{}, sum_u{};
+  int intervals{0};
+};
+
 // Each encoder interval's measured counts u and error e = u − u_true per wheel, gathered one
 // step at a time (a run that streams its steps keeps 32 bytes of each instead of the step).
 // With `skip_contact` the intervals with the bumper pressed are left out: for a filter that
@@ -62,6 +70,8 @@ class OdometryIntervals {
   void Add(const StepRecord& s);
   // The per-wheel window errors, as OdometryWindowErrors below.
   std::vector<CalibrationWindowError> WindowErrors(double window_s, bool remove_wheel_bias) const;
+  // The run's contact episodes (none with skip_contact: they are not kept).
+  std::vector<ContactEpisodeError> ContactEpisodes() const;
 
  private:
   worlds::RobotDef robot_;
@@ -70,7 +80,21 @@ class OdometryIntervals {
   bool started_{false};
   Pose2 previous_;
   std::vector<std::array<double, 2>> u_, e_;
+  std::vector<char> pressed_;  // per interval: the bumper was pressed
 };
+
+struct ContactSlipFit {
+  double sigma_rel{0.0};    // σ_s
+  double correlation{0.0};  // ρ
+  int episodes{0};          // used (both wheels over min_counts)
+};
+
+// σ_s² = the mean of E²/U² over both wheels of the episodes (the model's maximum likelihood,
+// the white noise left out), ρ by least squares through the origin of z_L z_R = ρ c with
+// z = E / (σ_s U) and c = S_L S_R / (U_L U_R) (E[z_L z_R] = ρ c under the model; c = −1 for a
+// pivot). Episodes with U < min_counts on a wheel are left out: there the count quantisation
+// and the white noise are a large part of E.
+ContactSlipFit FitContactSlip(const std::vector<ContactEpisodeError>& episodes, double min_counts = 20.0);
 
 // The per-wheel window errors of one run. With `remove_wheel_bias` each wheel's constant
 // radius error, fitted over the run, is taken out first: the white part that remains is what

@@ -149,6 +149,10 @@ const std::vector<Field>& Schema() {
     f.push_back(Number("estimator.contact_slip_sigma_rel",
                        [](RunConfig& c) -> double& { return c.contact_slip_sigma_rel; }, 0.0, 10.0,
                        "relative sigma of the counts while the bumper is pressed"));
+    f.push_back(Number("estimator.contact_slip_correlation",
+                       [](RunConfig& c) -> double& { return c.contact_slip_correlation; }, 0.0, 1.0,
+                       "correlation of the two wheels' contact slip"));
+    f.push_back(Flag("estimator.model_quantisation", [](RunConfig& c) -> bool& { return c.model_quantisation; }));
     // The odometry noise: "calibrated" (this build's constants for the mode, shown) or given.
     f.push_back({"estimator.odometry_noise",
                  [](const RunConfig& c) {

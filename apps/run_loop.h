@@ -91,6 +91,15 @@ struct RunConfig {
   // a wall, wheels turn and the body does not. 0.5: a full slip (no motion at all) is a 2σ
   // event. 0: contact not modelled.
   double contact_slip_sigma_rel{0.5};
+  // The correlation ρ of the two wheels' episode scale errors (slam/contact_slip.h): a robot
+  // pinned head-on or wedged while pivoting slips both wheels fully and together. 0: the
+  // wheels slip independently.
+  double contact_slip_correlation{0.0};
+  // The estimator reports the count quantisation's bounded pose error with the pose
+  // (slam::OdometryNoise::count_quantisation): the counts are floors of the wheel angles, so
+  // the pose lags by up to a count from the first interval on, while the known start pose
+  // starts the covariance at zero.
+  bool model_quantisation{false};
   engine::ControllerDef controller{};
   EstimatorKind estimator{EstimatorKind::kNone};
   AssociationKind association{AssociationKind::kOracle};

@@ -47,6 +47,8 @@ inline constexpr Bounds kSpeedBounds{0.02, 0.3, "cruise speed in m/s"};
 inline constexpr Bounds kWheelToleranceBounds{0.0, 0.05, "relative wheel radius sigma"};
 // While the bumper is pressed: σ of one scale error per contact episode, up to 10× the counts.
 inline constexpr Bounds kContactSlipBounds{0.0, 10.0, "relative sigma of the counts while the bumper is pressed"};
+// Correlation of the two wheels' contact slip: 0 independent, 1 both slip together.
+inline constexpr Bounds kContactSlipCorrelationBounds{0.0, 1.0, "correlation of the two wheels' contact slip"};
 // σ_u = a_u·|u| + b_u (counts): a_u up to 100 % of the count, b_u up to 100 counts.
 inline constexpr Bounds kOdometryNoiseABounds{0.0, 1.0, "odometry noise a_u (sigma per count)"};
 inline constexpr Bounds kOdometryNoiseBBounds{0.0, 100.0, "odometry noise b_u in counts"};

@@ -132,6 +132,13 @@ void EkfSlam::Predict(double counts_left, double counts_right,
   if (compressed()) MaybeReselect();
 }
 
+Eigen::Matrix3d EkfSlam::pose_covariance() const {
+  Eigen::Matrix3d P = compressed() ? Eigen::Matrix3d(P_AA_.topLeftCorner<3, 3>())
+                                   : Eigen::Matrix3d(P_.topLeftCorner<3, 3>());
+  if (odometry_.count_quantisation) P += CountQuantisationCovariance(x_(2), robot_);
+  return P;
+}
+
 int EkfSlam::AngleIndex(const StateBlock& b) { return b.offset + b.dim - 1; }
 
 const StateBlock* EkfSlam::Find(int id) const {

@@ -200,10 +200,12 @@ class EkfSlam {
   // G P Gᵀ for G (k × state_size()) from the entries of G's non-zero columns only.
   Eigen::MatrixXd ProjectedCovariance(const Eigen::MatrixXd& G) const;
   Pose2 pose() const { return {x_(0), x_(1), x_(2)}; }
-  Eigen::Matrix3d pose_covariance() const {
-    return compressed() ? Eigen::Matrix3d(P_AA_.topLeftCorner<3, 3>())
-                        : Eigen::Matrix3d(P_.topLeftCorner<3, 3>());
-  }
+  // The covariance of the robot's true pose about pose(): the state's P_rr, plus, when
+  // OdometryNoise::count_quantisation is set, the bounded error of the counts' floors
+  // (CountQuantisationCovariance at the estimated heading). That part is not a state and is
+  // not propagated; beams are linearised at the state's pose without it: it moves a range
+  // by about 0.5 mm (2 mm at 70° incidence) against the beam's σ of 10 mm and more.
+  Eigen::Matrix3d pose_covariance() const;
   // Robot states: the pose (3), then the wheel radius errors (ε_L, ε_R) when estimated.
   int robot_dim() const { return robot_dim_; }
   // x̂_{k|k−1}: the latest propagated pose (FEJ linearisation point of the robot).

@@ -62,4 +62,15 @@ Eigen::Matrix2d OdometryCovariance(double counts_left, double counts_right,
   return Q;
 }
 
+Eigen::Matrix3d CountQuantisationCovariance(double heading_rad, const RobotModel& robot) {
+  const double k = robot.metres_per_count();
+  const double b = robot.wheel_base_m;
+  Eigen::Matrix<double, 3, 2> J;
+  J << 0.5 * k * std::cos(heading_rad), 0.5 * k * std::cos(heading_rad),
+      0.5 * k * std::sin(heading_rad), 0.5 * k * std::sin(heading_rad), -k / b, k / b;
+  Eigen::Matrix2d second_moment;
+  second_moment << 1.0 / 3.0, 0.25, 0.25, 1.0 / 3.0;
+  return J * second_moment * J.transpose();
+}
+
 }  // namespace irslam::slam

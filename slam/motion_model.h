@@ -67,4 +67,15 @@ inline double EncoderSigma(double counts, double turning_counts, const OdometryN
 Eigen::Matrix2d OdometryCovariance(double counts_left, double counts_right,
                                    const OdometryNoise& noise);
 
+// The count quantisation's part of the pose error now (OdometryNoise::count_quantisation).
+// Each count is the floor of its wheel's angle in counts, so the true angles lead the counted
+// ones by e = (e_L, e_R) ∈ [0, 1)²: the true pose is the counted one moved by J e, with
+//   J = ∂f/∂u at u = 0 = [[k/2 cos θ, k/2 cos θ], [k/2 sin θ, k/2 sin θ], [−k/b, k/b]],
+// a bounded error (it telescopes over intervals, it does not accumulate). The estimator does
+// not know e, so its pose error holds J e with second moment
+//   E[e eᵀ] = [[1/3, 1/4], [1/4, 1/3]]   (e_L, e_R independent, uniform on [0, 1))
+// and the returned J E[e eᵀ] Jᵀ: along the heading 7k²/24 (σ 0.24 mm by default: the mean half
+// count, 0.22 mm, is in it), heading (k/b)²/6 (σ 0.044°), none across the heading.
+Eigen::Matrix3d CountQuantisationCovariance(double heading_rad, const RobotModel& robot);
+
 }  // namespace irslam::slam

@@ -83,6 +83,16 @@ struct OdometryNoise {
   // While the bumper is pressed: σ_s of one unknown scale error per wheel common to the
   // contact episode (slam/contact_slip.h); 0: contact is not modelled.
   double contact_slip_sigma_rel{0.0};
+  // … and ρ in [0, 1], the correlation of the two wheels' episode scale errors (common mode:
+  // pinned head-on or wedged while pivoting, both wheels slip fully and together); 0: the
+  // wheels slip independently.
+  double contact_slip_correlation{0.0};
+  // The counts are floors of each wheel's angle (engine/wheel.h), so the true wheel angles
+  // lead the counted ones by e ∈ [0, 1)² counts: a bounded error of the pose now, not a random
+  // walk (it telescopes over intervals). true: the reported pose covariance adds its second
+  // moment (CountQuantisationCovariance, motion_model.h); false: left out (the start pose is
+  // known, so the covariance starts at zero while the pose already lags by up to a count).
+  bool count_quantisation{false};
 };
 
 }  // namespace irslam::slam

@@ -153,6 +153,29 @@ TEST(OdometryCalibrationTest, FitRecoversThePerTurnTermAndThePivotsCorrelation) 
   EXPECT_NEAR(fit.mean_normalised_error, 1.0, 0.06);
 }
 
+// FitContactSlip by hand: three episodes of 20 counts per wheel whose errors are ±10 counts,
+// so E/U = ±0.5 on every wheel and σ_s = 0.5, z = ±1. A push (S = (20, 20), c = 1) with both
+// errors +10: z_L z_R c = 1; a pivot (S = (−20, 20), c = −1) with errors (−10, +10): 1; a push
+// with errors (+10, −10): −1. ρ = Σ z_L z_R c / Σ c² = 1/3. A fourth episode of 5 counts
+// (under min_counts) is left out whatever its error.
+TEST(OdometryCalibrationTest, ContactSlipFitMatchesAHandComputation) {
+  auto episode = [](double el, double er, double sl, double sr) {
+    ContactEpisodeError e;
+    e.error_counts = {el, er};
+    e.sum_u = {sl, sr};
+    e.sum_abs_u = {std::abs(sl), std::abs(sr)};
+    e.intervals = 5;
+    return e;
+  };
+  const std::vector<ContactEpisodeError> episodes = {
+      episode(10, 10, 20, 20), episode(-10, 10, -20, 20), episode(10, -10, 20, 20),
+      episode(50, 50, 5, 5)};
+  const ContactSlipFit fit = FitContactSlip(episodes, 20.0);
+  EXPECT_EQ(fit.episodes, 3);
+  EXPECT_NEAR(fit.sigma_rel, 0.5, 1e-12);
+  EXPECT_NEAR(fit.correlation, 1.0 / 3.0, 1e-12);
+}
+
 TEST(OdometryCalibrationTest, WindowVariancesAreTheMotionModelsCovarianceSummed) {
   // The calibration fits the filter's own model: a window's variance and cross variance, built
   // from its sums, must be Σ Q_LL, Σ Q_RR and Σ Q_LR / ρ of slam::OdometryCovariance over its

@@ -45,6 +45,22 @@ TEST(EkfSlamTest, PredictWithoutFeaturesEqualsDeadReckoning) {
   EXPECT_LT((f.pose_covariance() - dr.covariance()).cwiseAbs().maxCoeff(), 1e-15);
 }
 
+// OdometryNoise::count_quantisation: the floors' lag is a bounded error of the pose now. The
+// reported covariance adds it at the current heading; the state's covariance does not carry
+// it, so it does not accumulate: without other noise, after 200 intervals of driving and
+// turning, pose_covariance() is the term itself and P_rr is still zero.
+TEST(EkfSlamTest, CountQuantisationIsReportedWithThePoseAndNotPropagated) {
+  OdometryNoise noise{0.0, 0.0};
+  noise.count_quantisation = true;
+  EkfSlam f(Robot(), noise, JacobianMode::kFej, Pose2{1.0, 2.0, 0.3});
+  for (int k = 0; k < 200; ++k) f.Predict(10 + k % 3, 12 - k % 5);
+  EXPECT_EQ((f.covariance().topLeftCorner<3, 3>()), Eigen::Matrix3d::Zero());
+  const Eigen::Matrix3d term = CountQuantisationCovariance(f.pose().theta_rad, Robot());
+  EXPECT_LT((f.pose_covariance() - term).cwiseAbs().maxCoeff(), 1e-20);
+  EkfSlam without(Robot(), OdometryNoise{0.0, 0.0}, JacobianMode::kFej, Pose2{1.0, 2.0, 0.3});
+  EXPECT_EQ(without.pose_covariance(), Eigen::Matrix3d::Zero());
+}
+
 TEST(EkfSlamTest, PredictPropagatesCrossCovarianceAndLeavesTheMapAlone) {
   int wall = -1;
   EkfSlam f = FilterWithWall(JacobianMode::kStandard, &wall);
