@@ -45,6 +45,28 @@ TEST(ConsistencyTest, FejPoseAneesOverFiftyRunsLiesInTheChiSquareBand) {
               100 * ekf.pose.in_band_fraction);
 }
 
+// The start pose is known, so the covariance starts at zero, while the counts are floors of
+// the wheel angles: from the first interval the pose lags the truth by up to a count per wheel
+// (0.44 mm, 0.1° of heading), which white count noise of 0.0066 counts per interval cannot
+// describe. The first second of the 50 rectangle runs above (the default configuration):
+// pose ANEES 7.53 (`irslam mc worlds/rectangle.json --runs 50 --duration 1 --seed 1000
+// --estimators fej`), 437 at its worst step. With the floors' bounded
+// error reported with the pose (RunConfig::model_quantisation, slam::CountQuantisationCovariance)
+// (`--model-quantisation`) it is 1.18, at most 3 — under the band's upper edge; below its lower one, since the lag's
+// second moment holds its mean half count, which the estimator does not subtract.
+TEST(ConsistencyTest, CountQuantisationTermRemovesTheFirstSecondsOverconfidence) {
+  RunConfig config;
+  config.duration_s = 1.0;
+  config.estimator = EstimatorKind::kFej;
+  const MonteCarloResult without = OracleRuns("rectangle", config, 50);
+  config.model_quantisation = true;
+  const MonteCarloResult with = OracleRuns("rectangle", config, 50);
+  EXPECT_GT(without.pose.mean, without.pose.band.upper);
+  EXPECT_LT(with.pose.mean, with.pose.band.upper);
+  std::printf("rectangle, first second of 50 runs: FEJ pose ANEES %.2f without the quantisation term, %.2f with\n",
+              without.pose.mean, with.pose.mean);
+}
+
 // The estimator's contact slip model (slam/contact_slip.h) is about a robot pressed against
 // an obstacle whose wheels keep turning: the counts of the episode describe motion the body
 // did not make. The default vacuum backs off as soon as its bumper is held (3433994), so it
