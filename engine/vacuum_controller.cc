@@ -41,6 +41,18 @@ constexpr double kConfinedRadius_m = 0.9;
 constexpr double kConfinedNewFloor_m2 = 0.15;
 constexpr double kConfinedRetraceFar_m = 2.5;
 constexpr double kMemorySpacing_m = 0.02;
+// Frontier seeking (no new floor in the fill: drive over floor driven before to the nearest
+// unswept floor the memory knows, and clean on from there).
+constexpr double kSeekMaxCost_m = 30.0;      // the search's bound (cells beside obstacles cost 4×)
+constexpr double kSeekLookahead_m = 0.30;    // pursue the first waypoint this far off
+constexpr double kSeekReplan_m = 1.5;        // plan again after this much travel (drift, new floor)
+constexpr double kSeekArrive_m = 0.12;
+constexpr int kSeekContacts = 3;             // bumps or close readings on the way: give up the goal
+constexpr double kSeekRetry_s = 20.0;        // no frontier found: do not search again sooner
+constexpr double kSeekFailedFor_s = 600.0;   // a goal given up is not sought again for this long …
+constexpr double kSeekFailedRadius_m = 0.5;  // … nor one this close to it
+constexpr double kFrontierRunIdle_s = 2.0;   // a frontier run ends when this long found no new floor
+constexpr double kFrontierRunIdle_m2 = 0.01;
 // Places the robot was caught (escapes) or found its edge path blocked, in odometry: for
 // this long, bounce turns do not head at them and edge passes do not start or go near them.
 constexpr double kAvoidFor_s = 300.0;
@@ -137,6 +149,11 @@ void VacuumController::EndEdge() {
 
 void VacuumController::StartEscape(double time_s, double far_m) {
   ++counters_.escapes;
+  if (behaviour_ == Behaviour::kSeek) {
+    failed_goals_.push_back(
+        {time_s, seek_.goal + SweptFloorMemory::kFrontierReach_m * UnitVector(seek_.heading_rad), false});
+  }
+  frontier_run_ = false;
   retrace_from_m_ = time_s - last_escape_s_ < kEscapeRepeat_s ? 2.0 * retrace_from_m_ : far_m;
   retrace_from_m_ = std::min(retrace_from_m_, 6.0);
   last_escape_s_ = time_s;
@@ -160,6 +177,51 @@ void VacuumController::StartEscape(double time_s, double far_m) {
   behaviour_ = Behaviour::kRetrace;
   mode_start_time_s_ = time_s;
   StartFill();
+}
+
+bool VacuumController::GoalExcluded(Vec2 goal) const {
+  for (const Avoided& f : failed_goals_) {
+    if (time_s_ - f.time_s <= kSeekFailedFor_s && Distance(f.position, goal) < kSeekFailedRadius_m) return true;
+  }
+  return NearTrap(goal, kAvoidTrapEdge_m);
+}
+
+bool VacuumController::StartSeek(bool replan) {
+  if (!replan && time_s_ - seek_none_s_ < kSeekRetry_s) return false;
+  const auto path = memory_.PathToFrontier(
+      odometry_.pose().translation(), [this](Vec2 goal) { return GoalExcluded(goal); }, kSeekMaxCost_m);
+  if (!path) {
+    seek_none_s_ = time_s_;
+    return false;
+  }
+  seek_ = *path;
+  seek_next_ = 0;
+  seek_planned_m_ = odometry_.distance_m();
+  if (!replan) {
+    ++counters_.seeks;
+    seek_contacts_ = 0;
+    seek_deadline_s_ = time_s_ + 30.0 + 3.0 * path->length_m / def_.speed_m_s;
+    traps_.ClearPath();
+  }
+  behaviour_ = Behaviour::kSeek;
+  frontier_run_ = false;
+  return true;
+}
+
+void VacuumController::EndSeek(bool reached) {
+  --bounces_left_;  // a seek is one run of the fill
+  fill_start_s_ = time_s_;
+  fill_done_ = false;
+  if (reached) {
+    ++counters_.seeks_reached;
+    StartBackUpAndTurn(0.0, WrapAngle(seek_.heading_rad - odometry_.pose().theta_rad), After::kStraight);
+    frontier_run_ = true;
+    return;
+  }
+  failed_goals_.push_back(
+      {time_s_, seek_.goal + SweptFloorMemory::kFrontierReach_m * UnitVector(seek_.heading_rad), false});
+  while (!failed_goals_.empty() && time_s_ - failed_goals_.front().time_s > kSeekFailedFor_s) failed_goals_.pop_front();
+  StartBackUpAndTurn(kBounceBackUp_m, ChooseBounceTurn(), After::kStraight);
 }
 
 void VacuumController::Avoid(Vec2 place, bool edge_blocked) {
@@ -215,6 +277,7 @@ double VacuumController::ChooseBounceTurn() {
 }
 
 void VacuumController::OnContactInFill() {
+  frontier_run_ = false;
   ++counters_.bounces;
   --bounces_left_;
   if ((bounces_left_ <= 0 || fill_done_) && !NearEdgeBlock(odometry_.pose().translation(), kAvoidEdgeRadius_m)) {
@@ -321,7 +384,9 @@ WheelCommand VacuumController::Command(const SensorFrame& latest) {
   if ((behaviour_ == Behaviour::kStraight || behaviour_ == Behaviour::kSpiral) && !fill_done_ &&
       t - fill_start_s_ > kNoNewFloorWindow_s &&
       memory_.NewAreaSince(t, kNoNewFloorWindow_s) < kNoNewFloor_m2) {
-    fill_done_ = true;
+    // Drive to the nearest floor the memory shows unswept; when there is none within
+    // reach, finish the fill at the next contact (a long edge pass follows).
+    if (!StartSeek(false)) fill_done_ = true;
   }
 
   switch (behaviour_) {
@@ -347,6 +412,11 @@ WheelCommand VacuumController::Command(const SensorFrame& latest) {
         break;
       }
       const double run = odometry_.distance_m() - mode_start_distance_m_;
+      if (frontier_run_ && run > 0.4 && memory_.NewAreaSince(t, kFrontierRunIdle_s) < kFrontierRunIdle_m2) {
+        // The run from a frontier has crossed the unswept floor there: on to the next one.
+        frontier_run_ = false;
+        if (StartSeek(false)) break;
+      }
       if (run > kSpiralAfterRun_m && t - last_spiral_time_s_ > kSpiralRest_s && !fill_done_ &&
           memory_.UnsweptFractionAlong(position, odometry_.pose().theta_rad + 0.5 * kPi, 0.2, 1.0) > 0.8 &&
           memory_.UnsweptFractionAlong(position, odometry_.pose().theta_rad, 0.2, 1.0) > 0.8) {
@@ -384,6 +454,8 @@ WheelCommand VacuumController::Command(const SensorFrame& latest) {
           StartEdge(fill_done_);
         } else if (after_turn_ == After::kEdgeResume) {
           ResumeEdge();
+        } else if (after_turn_ == After::kSeek) {
+          if (!StartSeek(true)) EndSeek(false);
         } else {
           StartStraight();
         }
@@ -417,6 +489,37 @@ WheelCommand VacuumController::Command(const SensorFrame& latest) {
       }
       const WallFollowLaw::Twist twist = edge_law_.Step(scan_, heading);
       return Drive(twist.v_m_s, twist.omega_rad_s);
+    }
+    case Behaviour::kSeek: {
+      // Over floor the centre drove before (free up to the odometry's drift) to the nearest
+      // frontier; a bump or a close reading on the way backs off and plans again around
+      // what was met (the memory now holds it), the third gives the goal up.
+      if (contact || ObstacleAhead()) {
+        if (++seek_contacts_ >= kSeekContacts) {
+          EndSeek(false);
+        } else {
+          StartBackUpAndTurn(0.06, 0.0, After::kSeek);
+        }
+        break;
+      }
+      if (t > seek_deadline_s_) {
+        EndSeek(false);
+        break;
+      }
+      if (odometry_.distance_m() - seek_planned_m_ > kSeekReplan_m && !StartSeek(true)) {
+        EndSeek(false);
+        break;
+      }
+      const std::vector<Vec2>& way = seek_.waypoints;
+      while (seek_next_ + 1 < way.size() && Distance(way[seek_next_], position) < kSeekLookahead_m) ++seek_next_;
+      if (seek_next_ + 1 >= way.size() && Distance(way.back(), position) < kSeekArrive_m) {
+        EndSeek(true);
+        break;
+      }
+      const Vec2 to = way[seek_next_] - position;
+      const double error = WrapAngle(std::atan2(to.y, to.x) - odometry_.pose().theta_rad);
+      if (std::abs(error) > 0.8) return Drive(0.0, std::copysign(kTurnRate_rad_s, error));
+      return Drive(def_.speed_m_s * std::cos(error), kRetraceGain_1_s * error);
     }
     case Behaviour::kRetrace: {
       // Backwards along the own path for the first stretch (no turning round in a pocket

@@ -66,7 +66,7 @@ class VacuumController : public Controller {
   VacuumController(const ControllerDef& def, const worlds::RobotDef& robot, std::uint64_t seed);
   WheelCommand Command(const SensorFrame& latest) override;
 
-  enum class Behaviour { kSpiral, kStraight, kBackUp, kTurn, kEdge, kRetrace };
+  enum class Behaviour { kSpiral, kStraight, kBackUp, kTurn, kEdge, kRetrace, kSeek };
   Behaviour behaviour() const { return behaviour_; }
 
   // What the robot has done so far (for tests and logs).
@@ -78,12 +78,14 @@ class VacuumController : public Controller {
     int bounces{0};
     int escapes{0};
     int confined{0};          // escapes started because the memory found it going nowhere
+    int seeks{0};             // drives over swept floor to the nearest frontier
+    int seeks_reached{0};     // … that got there
   };
   const Counters& counters() const { return counters_; }
   const SweptFloorMemory& memory() const { return memory_; }
 
  private:
-  enum class After { kStraight, kEdge, kEdgeResume };  // what follows a back-up and turn
+  enum class After { kStraight, kEdge, kEdgeResume, kSeek };  // what follows a back-up and turn
 
   void StartSpiral();
   void StartStraight();
@@ -94,6 +96,11 @@ class VacuumController : public Controller {
   void StartFill();   // a new series of bounce runs
   void StartEscape(double time_s, double far_m);
   bool Confined(double time_s);
+  // Plans the way over driven floor to the nearest frontier and drives it (false: none
+  // within reach, or none tried lately). `replan`: the same seek goes on from here.
+  bool StartSeek(bool replan);
+  void EndSeek(bool reached);
+  bool GoalExcluded(Vec2 goal) const;
   void OnContactInFill();
   double ChooseBounceTurn();
   // Remembers a place to keep away from: where an escape began, or (edge_blocked) where an
@@ -151,6 +158,16 @@ class VacuumController : public Controller {
   };
   std::deque<Avoided> avoid_;
   std::deque<Avoided> recent_;  // own positions every 0.5 s over the confinement window
+
+  // Frontier seeking: the planned way (cell centres, odometry frame), the next waypoint.
+  SweptFloorMemory::FrontierPath seek_;
+  std::size_t seek_next_{0};
+  int seek_contacts_{0};
+  double seek_deadline_s_{0.0};
+  double seek_planned_m_{0.0};     // odometry distance at the latest plan
+  double seek_none_s_{-1e9};       // the latest search that found no frontier
+  bool frontier_run_{false};       // a straight run from a reached frontier into its floor
+  std::deque<Avoided> failed_goals_;
 
   Counters counters_;
 };

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <stdexcept>
 
 #include "core/angle.h"
@@ -77,6 +79,57 @@ TEST(VacuumControllerTest, SameSeedSameDriveOtherSeedOtherDrive) {
   EXPECT_EQ(a.y, b.y);
   EXPECT_EQ(a.theta_rad, b.theta_rad);
   EXPECT_GT(Distance(a.translation(), c.translation()), 1e-3);
+}
+
+// Two 3 m × 3 m rooms side by side, joined by a 0.8 m doorway at the top of the wall between
+// them (x = 3); the start in the west room.
+worlds::World TwoRoomsWithADoor() {
+  worlds::World w = testing::BoxRoom(6.0, 3.0, 0.8);
+  worlds::WallDef inner;
+  inner.points = {{3.0, -0.05}, {3.0, 2.2}};
+  inner.thickness_m = 0.1;
+  w.walls.push_back(inner);
+  w.start = {1.5, 1.5, 0.0};
+  return w;
+}
+
+TEST(VacuumControllerTest, DrivesOverSweptFloorToTheFrontierAndCleansTheNextRoom) {
+  // When a fill stops finding new floor, the vacuum drives over floor it drove before to
+  // the nearest floor its memory shows unswept. Ground truth judges it: in 15 minutes the
+  // body sweeps most of both rooms (cells of 5 cm whose centre came within the body radius
+  // of the true centre).
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const worlds::World world = TwoRoomsWithADoor();
+    Simulation sim(world, testing::WithSeed(seed));
+    VacuumController vacuum(Vacuum(), sim.world().robot, seed);
+    constexpr double kCell = 0.05;
+    std::vector<char> swept(120 * 60, 0);
+    SensorFrame frame;
+    const double r = sim.world().robot.radius_m;
+    const int frames = static_cast<int>(900.0 * sim.world().robot.encoder_rate_hz);
+    for (int i = 0; i < frames; ++i) {
+      frame = sim.Step(vacuum.Command(frame));
+      if (i % 5) continue;
+      const Vec2 p = sim.truth().pose.translation();
+      for (int ix = std::max(0, static_cast<int>((p.x - r) / kCell)); ix < 120 && ix * kCell <= p.x + r; ++ix) {
+        for (int iy = std::max(0, static_cast<int>((p.y - r) / kCell)); iy < 60 && iy * kCell <= p.y + r; ++iy) {
+          if (Distance({(ix + 0.5) * kCell, (iy + 0.5) * kCell}, p) <= r) swept[iy * 120 + ix] = 1;
+        }
+      }
+    }
+    int west = 0, east = 0;
+    for (int iy = 0; iy < 60; ++iy) {
+      for (int ix = 0; ix < 120; ++ix) {
+        if (!swept[iy * 120 + ix]) continue;
+        ((ix + 0.5) * kCell < 3.0 ? west : east) += 1;
+      }
+    }
+    // Each room's floor: 2.95 m × 3 m of free space, the wall's half thickness off.
+    const double room_m2 = 2.95 * 3.0;
+    EXPECT_GE(vacuum.counters().seeks_reached, 3) << "seed " << seed;
+    EXPECT_GE(west * kCell * kCell, 0.7 * room_m2) << "seed " << seed;
+    EXPECT_GE(east * kCell * kCell, 0.7 * room_m2) << "seed " << seed;
+  }
 }
 
 TEST(VacuumControllerTest, RefusesALayoutWithoutRightSideBeams) {
