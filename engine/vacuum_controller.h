@@ -10,9 +10,11 @@
 // multi-mode coverage: spot spiral, wall/obstacle following and bounce, with escape
 // behaviours; Jones & Mass, US 6,809,490), arbitrated as one state machine:
 //
-//   spiral ──bump──▶ bounce runs ──N bumps or no new floor──▶ edge pass ──length/loop──▶ …
-//      ▲                  │  ▲                                    │
-//      └── open floor ────┘  └──────── turn left into the room ◀──┘
+//   spiral ──bump──▶ bounce runs ──N runs, or no new floor nor frontier──▶ edge pass ──▶ …
+//      ▲                  │  ▲  ▲                                            │
+//      └── open floor ────┘  │  └────────── turn left into the room ◀────────┘
+//                            └── seek: no new floor → over driven floor to the nearest
+//                                frontier, run across it (one run of the fill)
 //   escape (any time a trap is detected): retrace the own path out, turn, bounce on.
 //
 // - Edge pass (edge cleaning): right-hand wall following with WallFollowLaw at a close
@@ -33,8 +35,18 @@
 //   0.34 m so the rings overlap) at the start and after a long straight run on unswept
 //   floor: open floor is cleaned without overlap. It ends at a bump, at a close reading, or
 //   at 1.2 m radius.
-// - No new floor: when the memory shows less than 0.1 m² of new floor over 20 s of
-//   bouncing, the fill ends at the next contact and a long edge pass follows.
+// - Frontier seeking: when the memory shows less than 0.1 m² of new floor over 20 s of
+//   bouncing, the robot plans the way to the nearest frontier (SweptFloorMemory::
+//   PathToFrontier: over cells its centre drove before, so free up to the odometry's drift,
+//   to floor nobody swept nor sensed anything on) and pursues it, planning again every
+//   1.5 m (drift, new floor, new obstacles). A bump or a close reading on the way backs off
+//   and plans again round what was met; the third, or running out of time, gives the goal
+//   up (not sought again for 10 minutes) and bounces on. At the goal it turns to the
+//   unswept floor and runs straight across it; when the run stops finding new floor it
+//   seeks the next frontier, a bump ends it as any bounce run. Each seek counts as one run of
+//   the fill, so edge passes still follow every few.
+// - No new floor and no frontier within 30 m of driven floor: the fill ends at the next
+//   contact and a long edge pass follows.
 // - Escape: TrapDetector (bump cluster, turning in place, no progress), or the memory
 //   showing the robot going nowhere (under 0.15 m² of new floor in 40 s, every position
 //   within 0.9 m), or a long pass driving round a circuit stops the current behaviour. The
