@@ -22,5 +22,6 @@ irslam_test(NAME slam_test
 
 # Scenario based data association on constructed scans (pure Eigen, no engine).
 irslam_test(NAME scenario_test
-  SOURCES scenario/scenario_estimator_test.cc scenario/scenario_replay_test.cc
+  SOURCES scenario/branch_merge_test.cc scenario/scenario_estimator_test.cc
+    scenario/scenario_replay_test.cc
   LIBS irslam::slam)
