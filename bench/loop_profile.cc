@@ -6,10 +6,16 @@
 //                            [controller] [checkpoint budget bytes]
 // controller: default wall-follow (irslam run's default: vacuum); budget: the scenario
 // estimator's replay checkpoints (default ScenarioEstimator's, 0: every replay from the root).
+// A bad argument: the usage on stderr, exit status 2.
+#include <charconv>
 #include <cstdio>
 #include <ctime>
+#include <exception>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "apps/commands.h"
 #include "apps/run_loop.h"
@@ -46,37 +52,69 @@ class Keep final : public irslam::slam::Estimator {
   std::shared_ptr<irslam::slam::scenario::ScenarioEstimator> e_;
 };
 
+// The whole of `text` as a non-negative integer, else nullopt.
+template <typename T>
+std::optional<T> ParseCount(std::string_view text) {
+  T value{};
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc{} || end != text.data() + text.size() || value < T{0}) return std::nullopt;
+  return value;
+}
+
+int Usage(const char* program, const std::string& problem) {
+  if (!problem.empty()) std::fprintf(stderr, "%s: %s\n", program, problem.c_str());
+  std::fprintf(stderr,
+               "usage: %s WORLD ASSOCIATION(oracle|scenario) [repeat] [dense|compressed] "
+               "[controller] [checkpoint budget bytes]\n",
+               program);
+  return 2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3) {
-    std::fprintf(stderr, "usage: %s WORLD ASSOCIATION(oracle|scenario) [repeat] [dense|compressed] [controller] [budget]\n", argv[0]);
-    return 2;
-  }
+  if (argc < 3 || argc > 7) return Usage(argv[0], "");
   const std::string world_name = argv[1];
-  const int repeat = argc > 3 ? std::stoi(argv[3]) : 1;
-  const irslam::worlds::World world = irslam::worlds::LoadWorld(
-      std::string(IRSLAM_SOURCE_DIR) + "/worlds/" + world_name + ".json");
+  const std::optional<int> repeat = argc > 3 ? ParseCount<int>(argv[3]) : std::optional<int>(1);
+  if (!repeat || *repeat < 1) return Usage(argv[0], "repeat must be an integer >= 1");
+  if (argc > 4 && std::string_view(argv[4]) != "dense" && std::string_view(argv[4]) != "compressed") {
+    return Usage(argv[0], "expected dense or compressed, got " + std::string(argv[4]));
+  }
+  const std::optional<std::size_t> budget =
+      argc > 6 ? ParseCount<std::size_t>(argv[6])
+               : std::optional<std::size_t>(
+                     irslam::slam::scenario::ScenarioEstimator::kDefaultCheckpointBudgetBytes);
+  if (!budget) return Usage(argv[0], "the checkpoint budget must be a byte count");
   irslam::app::RunConfig config;
+  std::optional<irslam::worlds::World> loaded;
+  try {
+    loaded.emplace(irslam::worlds::LoadWorld(std::string(IRSLAM_SOURCE_DIR) + "/worlds/" +
+                                             world_name + ".json"));
+    config.association = irslam::app::ParseAssociationKind(argv[2]);
+  } catch (const std::exception& e) {
+    return Usage(argv[0], e.what());
+  }
+  const irslam::worlds::World& world = *loaded;
   config.duration_s = 600.0;
   config.estimator = irslam::app::EstimatorKind::kFej;
-  config.association = irslam::app::ParseAssociationKind(argv[2]);
   config.compressed_filter.enabled = argc > 4 && std::string(argv[4]) == "compressed";
   if (argc > 5) config.controller.kind = argv[5];
-  const std::size_t budget =
-      argc > 6 ? std::stoull(argv[6])
-               : irslam::slam::scenario::ScenarioEstimator::kDefaultCheckpointBudgetBytes;
   std::shared_ptr<irslam::slam::scenario::ScenarioEstimator> scenario;
   irslam::app::RunPlugins plugins;
   if (config.association == irslam::app::AssociationKind::kScenario) {
     plugins.estimator = [&](const irslam::slam::EstimatorDef& def) {
-      scenario = std::make_shared<irslam::slam::scenario::ScenarioEstimator>(def, budget);
+      scenario = std::make_shared<irslam::slam::scenario::ScenarioEstimator>(def, *budget);
       return std::unique_ptr<irslam::slam::Estimator>(std::make_unique<Keep>(scenario));
     };
   }
-  for (int r = 0; r < repeat; ++r) {
+  for (int r = 0; r < *repeat; ++r) {
     const double t0 = ThreadCpuSeconds();
-    const irslam::app::RunResult result = irslam::app::Run(world, config, {}, {}, plugins);
+    irslam::app::RunResult result;
+    try {
+      result = irslam::app::Run(world, config, {}, {}, plugins);
+    } catch (const std::invalid_argument& e) {  // a bad controller name, an unrunnable world
+      return Usage(argv[0], e.what());
+    }
     const double cpu_s = ThreadCpuSeconds() - t0;
     std::printf("%s %s: %.3f CPU s, %.0fx real time, hypotheses_max %d\n", world_name.c_str(),
                 argv[2], cpu_s, config.duration_s / cpu_s, result.hypotheses_max);

@@ -208,6 +208,28 @@ RangePrediction PredictSpotRange(const Eigen::Vector3d& pose, const StateBlock& 
 
 }  // namespace
 
+RangePrediction EkfSlam::LatestBeamRange(const StateBlock& block, CornerSegment segment,
+                                         int sensor, int& ray) const {
+  assert(sensor >= 0 && sensor < static_cast<int>(robot_.sensors.size()));
+  const SensorModel& model = robot_.sensors[sensor];
+  if (!IsActive(block.offset)) mean();  // the passive mean is current
+  Eigen::Vector3d feature = Eigen::Vector3d::Zero();
+  feature.head(block.dim) = x_.segment(block.offset, block.dim);
+  const Eigen::Vector3d pose = x_.head<3>();
+  return PredictSpotRange(pose, block, feature, segment, model, max_incidence_rad_, ray);
+}
+
+RangePrediction EkfSlam::PredictBeamRange(int feature_id, CornerSegment segment,
+                                          int sensor) const {
+  const StateBlock* block = Find(feature_id);
+  if (block == nullptr || !IsMapFeature(*block)) {
+    throw std::out_of_range("EkfSlam::PredictBeamRange: no feature with id " +
+                            std::to_string(feature_id));
+  }
+  int ray = 0;
+  return LatestBeamRange(*block, segment, sensor, ray);
+}
+
 BeamObservation EkfSlam::PredictBeam(int feature_id, CornerSegment segment, int sensor,
                                      double range_m) const {
   const StateBlock* block = Find(feature_id);
@@ -215,15 +237,9 @@ BeamObservation EkfSlam::PredictBeam(int feature_id, CornerSegment segment, int 
     throw std::out_of_range("EkfSlam::PredictBeam: no feature with id " +
                             std::to_string(feature_id));
   }
-  assert(sensor >= 0 && sensor < static_cast<int>(robot_.sensors.size()));
-  const SensorModel& model = robot_.sensors[sensor];
-  if (!IsActive(block->offset)) mean();  // the passive mean is current
-  Eigen::Vector3d feature = Eigen::Vector3d::Zero();
-  feature.head(block->dim) = x_.segment(block->offset, block->dim);
-  const Eigen::Vector3d pose = x_.head<3>();
   int ray = 0;
-  const RangePrediction latest =
-      PredictSpotRange(pose, *block, feature, segment, model, max_incidence_rad_, ray);
+  const RangePrediction latest = LatestBeamRange(*block, segment, sensor, ray);
+  const SensorModel& model = robot_.sensors[sensor];
 
   BeamObservation obs;
   obs.feature_id = feature_id;

@@ -153,6 +153,10 @@ class EkfSlam {
   // Linearises one beam on feature `feature_id` (segment ignored for walls).
   BeamObservation PredictBeam(int feature_id, CornerSegment segment, int sensor,
                               double range_m) const;
+  // PredictBeam's prediction at the latest estimate alone (range, validity, where the beam
+  // meets the feature; no FEJ Jacobians): the same values as PredictBeam's predicted_m, valid
+  // and along_m, for rejecting features before linearising.
+  RangePrediction PredictBeamRange(int feature_id, CornerSegment segment, int sensor) const;
   // S = H P Hᵀ + R of a set of beams (correlated through the pose and shared features).
   Eigen::MatrixXd InnovationCovariance(std::span<const BeamObservation> beams) const;
   // νᵀ S⁻¹ ν.
@@ -246,6 +250,9 @@ class EkfSlam {
   void RebuildWhere();
   void Changed() { cov_valid_ = false; }
 
+  // The latest-estimate prediction of PredictBeam and PredictBeamRange; `ray`: the spot's ray.
+  RangePrediction LatestBeamRange(const StateBlock& block, CornerSegment segment, int sensor,
+                                  int& ray) const;
   // The update given M = P Hᵀ and S = H P Hᵀ + R: gain, mean, Joseph-form covariance.
   void JosephUpdate(const Eigen::MatrixXd& M, const Eigen::MatrixXd& S, const Eigen::VectorXd& nu);
   void WrapAngles();

@@ -181,10 +181,13 @@ std::vector<PredictedHit> PredictHits(const ScenarioBranch& branch, int sensor,
     const CornerSegment segment = l.segment;
     // Out of reach: the line is farther from the sensor than its maximum range.
     if (std::abs(WallSignedDistance(l.wall, origin)) > model.max_range_m) continue;
+    // Most features in reach are rejected here: test the prediction at the latest estimate
+    // before linearising (PredictBeam's valid and along_m are this prediction's).
+    const RangePrediction latest = f.PredictBeamRange(b.id, segment, sensor);
+    const bool closed = branch.closed_segments.contains({b.id, segment});
+    if (!latest.valid || !WithinExtent(b, segment, latest.along_m, closed, o)) continue;
     PredictedHit h;
     h.obs = f.PredictBeam(b.id, segment, sensor, 0.0);
-    const bool closed = branch.closed_segments.contains({b.id, segment});
-    if (!h.obs.valid || !WithinExtent(b, segment, h.obs.along_m, closed, o)) continue;
     h.S = f.InnovationCovariance(std::span(&h.obs, 1))(0, 0);
     h.in_range = h.obs.predicted_m >= model.min_range_m &&
                  h.obs.predicted_m <= model.max_range_m - o.missed_range_margin_m;

@@ -86,18 +86,26 @@ void ScoreBranchChildren(const ScenarioBranch& branch, int bi,
     return false;
   };
   for (int i : beams) cands.push_back(EnumerateCandidates(branch, i, scan[i].range_m, hits[i], o, lines));
+  // missed() of every candidate, once (each combination below adds its candidates' terms).
+  std::vector<std::vector<char>> misses(beams.size());
+  for (std::size_t k = 0; k < beams.size(); ++k) {
+    for (const BeamCandidate& c : cands[k]) misses[k].push_back(missed(beams[k], c) ? 1 : 0);
+  }
 
   std::vector<int> choice(beams.size(), 0);
+  std::vector<BeamObservation> known;  // per combination, kept to reuse their storage
+  std::vector<double> nis;
+  std::vector<int> corner_walls;
   while (true) {
     ++counters.children_scored;
     double score = base;
-    std::vector<BeamObservation> known;
-    std::vector<double> nis;
-    std::vector<int> corner_walls;
+    known.clear();
+    nis.clear();
+    corner_walls.clear();
     bool conflict = false;
     for (std::size_t k = 0; k < beams.size(); ++k) {
       const BeamCandidate& c = cands[k][choice[k]];
-      if (missed(beams[k], c)) score += t.log_missed;
+      if (misses[k][choice[k]] != 0) score += t.log_missed;
       switch (c.kind) {
         case BeamCandidate::Kind::kKnown:
           known.push_back(c.obs);

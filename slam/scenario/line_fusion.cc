@@ -17,13 +17,20 @@ bool MappedLineCovers(const EkfSlam& f, const Eigen::Vector2d& wall, double lo, 
                       double max_angle_rad, const ScenarioOptions& o, int exclude_id) {
   const Vec2 u = UnitVector(wall(1)), n = Perp(u);
   const Vec2 mid = wall(0) * n + 0.5 * (lo + hi) * u;
-  for (const MapLine& piece : MapLines(f)) {
-    if (piece.block->id == exclude_id) continue;
-    if (std::abs(WrapAngle(piece.wall(1) - wall(1))) > max_angle_rad) continue;
-    if (std::abs(WallSignedDistance(piece.wall, mid)) > o.duplicate_offset_m) continue;
-    const double ta = Dot(u, piece.a), tb = Dot(u, piece.b);
-    if (hi >= std::min(ta, tb) - o.extent_margin_m && lo <= std::max(ta, tb) + o.extent_margin_m) {
-      return true;
+  // The map's lines in MapLines order; the angle and offset tests need only (r, φ)
+  // (LineParams, the values MapLineOf gives), the end points only the lines that pass them.
+  for (const StateBlock& b : f.blocks()) {
+    if (!IsMapFeature(b) || b.id == exclude_id) continue;
+    for (CornerSegment segment : SegmentsOf(b)) {
+      const Eigen::Vector2d line = LineParams(f, b, segment);
+      if (std::abs(WrapAngle(line(1) - wall(1))) > max_angle_rad) continue;
+      if (std::abs(WallSignedDistance(line, mid)) > o.duplicate_offset_m) continue;
+      const MapLine piece = MapLineOf(f, b, segment);
+      const double ta = Dot(u, piece.a), tb = Dot(u, piece.b);
+      if (hi >= std::min(ta, tb) - o.extent_margin_m &&
+          lo <= std::max(ta, tb) + o.extent_margin_m) {
+        return true;
+      }
     }
   }
   return false;

@@ -142,8 +142,13 @@ void ScenarioEstimator::ProcessScan(const std::vector<RangeReading>& scan,
   std::vector<ScenarioBranch>& parents = from_root ? root_ : branches_;
   const ScoredScan scored = ScoreChildren(parents, scan, beams, def_.robot.sensors.front(),
                                           options_, scenario_counters_);
-  std::vector<ScenarioBranch> next = MakeBranches(parents, from_root || checkpoint.has_value(),
-                                                  scored, scan, beams, scan_index);
+  // The root is kept for replays, unless this scan has one child: it then ends with one
+  // branch, which the next scan makes the root (no replay can start before that), so the
+  // child takes the root over instead of copying it.
+  const bool root_needed = from_root && scored.children.size() > 1;
+  std::vector<ScenarioBranch> next =
+      MakeBranches(parents, root_needed || checkpoint.has_value(), scored, scan, beams, scan_index);
+  if (from_root && !root_needed) root_.clear();
   if (checkpoint) {
     checkpoint->branches = std::move(branches_);
     checkpoint_bytes_ += checkpoint->bytes;
