@@ -219,26 +219,25 @@ RangePrediction EkfSlam::LatestBeamRange(const StateBlock& block, CornerSegment 
   return PredictSpotRange(pose, block, feature, segment, model, max_incidence_rad_, ray);
 }
 
-RangePrediction EkfSlam::PredictBeamRange(int feature_id, CornerSegment segment,
-                                          int sensor) const {
+const StateBlock& EkfSlam::MapFeatureBlock(int feature_id, const char* caller) const {
   const StateBlock* block = Find(feature_id);
   if (block == nullptr || !IsMapFeature(*block)) {
-    throw std::out_of_range("EkfSlam::PredictBeamRange: no feature with id " +
-                            std::to_string(feature_id));
+    throw std::out_of_range(std::string(caller) + ": no feature with id " + std::to_string(feature_id));
   }
+  return *block;
+}
+
+RangePrediction EkfSlam::PredictBeamRange(int feature_id, CornerSegment segment,
+                                          int sensor) const {
   int ray = 0;
-  return LatestBeamRange(*block, segment, sensor, ray);
+  return LatestBeamRange(MapFeatureBlock(feature_id, "EkfSlam::PredictBeamRange"), segment, sensor, ray);
 }
 
 BeamObservation EkfSlam::PredictBeam(int feature_id, CornerSegment segment, int sensor,
                                      double range_m) const {
-  const StateBlock* block = Find(feature_id);
-  if (block == nullptr || !IsMapFeature(*block)) {
-    throw std::out_of_range("EkfSlam::PredictBeam: no feature with id " +
-                            std::to_string(feature_id));
-  }
+  const StateBlock& block = MapFeatureBlock(feature_id, "EkfSlam::PredictBeam");
   int ray = 0;
-  const RangePrediction latest = LatestBeamRange(*block, segment, sensor, ray);
+  const RangePrediction latest = LatestBeamRange(block, segment, sensor, ray);
   const SensorModel& model = robot_.sensors[sensor];
 
   BeamObservation obs;
@@ -251,11 +250,11 @@ BeamObservation EkfSlam::PredictBeam(int feature_id, CornerSegment segment, int 
   obs.R = RangeVariance(model, latest.range_m);
   obs.valid = latest.valid;
   obs.along_m = latest.along_m;
-  obs.feature_offset = block->offset;
-  obs.feature_dim = block->dim;
+  obs.feature_offset = block.offset;
+  obs.feature_dim = block.dim;
   if (mode_ == JacobianMode::kFej) {
     // The same ray as the prediction's, linearised at the first estimates.
-    const RangePrediction first = PredictRange(pose_prior_, *block, block->first_estimate,
+    const RangePrediction first = PredictRange(pose_prior_, block, block.first_estimate,
                                                segment, SingleRay(model, ray),
                                                max_incidence_rad_);
     obs.H_pose = first.H_pose;

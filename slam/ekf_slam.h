@@ -250,6 +250,9 @@ class EkfSlam {
   void RebuildWhere();
   void Changed() { cov_valid_ = false; }
 
+  // The block of map feature `feature_id`; throws std::out_of_range naming `caller` when
+  // there is none (no block of that id, or it is not a wall or a corner).
+  const StateBlock& MapFeatureBlock(int feature_id, const char* caller) const;
   // The latest-estimate prediction of PredictBeam and PredictBeamRange; `ray`: the spot's ray.
   RangePrediction LatestBeamRange(const StateBlock& block, CornerSegment segment, int sensor,
                                   int& ray) const;
