@@ -663,13 +663,13 @@ PlotProcesses::PlotProcesses(const fs::path& dir, const std::string& python, int
       failure_ = "cannot start " + python + " for the plots: " + std::strerror(r.error);
       return;
     }
-    children_.push_back({r.child.pid, r.child.stdin_fd});
+    children_.push_back(r.child);
   }
 }
 
 PlotProcesses::~PlotProcesses() {
   for (Child& c : children_) {
-    if (c.go_fd >= 0) close(c.go_fd);  // without "go": the child leaves without drawing
+    if (c.stdin_fd >= 0) close(c.stdin_fd);  // without "go": the child leaves without drawing
   }
   Wait();
 }
@@ -687,9 +687,9 @@ void PlotProcesses::Draw() {
   // A child that died already is an EPIPE here (then its exit status says it failed), not
   // the end of this process.
   for (Child& c : children_) {
-    WriteAllToPipe(c.go_fd, "go\n", 3);
-    close(c.go_fd);
-    c.go_fd = -1;
+    WriteAllToPipe(c.stdin_fd, "go\n", 3);
+    close(c.stdin_fd);
+    c.stdin_fd = -1;
   }
   const bool ok = Wait();
   if (!failure_.empty()) throw std::runtime_error(failure_);

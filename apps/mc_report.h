@@ -15,6 +15,7 @@
 
 #include "apps/mc_sums.h"
 #include "apps/run_metrics.h"
+#include "core/child_process.h"
 
 namespace irslam::app {
 
@@ -99,14 +100,10 @@ class PlotProcesses {
   void Draw();
 
  private:
-  struct Child {
-    int pid;
-    int go_fd;  // write end of the child's standard input; −1 once closed
-  };
   bool Wait();  // reaps every child; true when all exited with status 0
   std::string python_;
   std::string failure_;  // a child that could not be started
-  std::vector<Child> children_;
+  std::vector<Child> children_;  // stdin_fd: where "go" is written; −1 once closed
 };
 // PlotProcesses(dir, python, processes).Draw(), for CSVs that are already complete.
 void WritePlots(const std::filesystem::path& dir, const std::string& python, int processes = 1);
