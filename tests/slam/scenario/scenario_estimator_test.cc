@@ -23,7 +23,9 @@
 namespace irslam::slam::scenario {
 namespace {
 
-using constructed::CastRay;
+using constructed::ConstructedScan;
+using constructed::CountStream;
+using constructed::ExpectSameEstimate;
 using constructed::Leg;
 using constructed::Segment;
 
@@ -56,43 +58,19 @@ RunOutcome Drive(const ConstructedRun& run, ScenarioEstimator& est, const Estima
   RandomStream noise(run.seed, "scenario test range noise");
   RunOutcome out;
   out.truth = Eigen::Vector3d(run.start.x, run.start.y, run.start.theta_rad);
-  const double mpc = def.robot.metres_per_count();
-  double acc_left = 0.0, acc_right = 0.0;
+  CountStream counts(def.robot);
   int step = 0, ambiguity = 0;
   for (const Leg& leg : run.legs) {
     for (int k = 0; k < leg.steps; ++k, ++step) {
-      acc_left += (leg.ds_m - 0.5 * leg.dtheta_rad * def.robot.wheel_base_m) / mpc;
-      acc_right += (leg.ds_m + 0.5 * leg.dtheta_rad * def.robot.wheel_base_m) / mpc;
-      const auto counts_left = static_cast<std::int32_t>(std::lround(acc_left));
-      const auto counts_right = static_cast<std::int32_t>(std::lround(acc_right));
-      acc_left -= counts_left;
-      acc_right -= counts_right;
+      const auto [counts_left, counts_right] = counts.Step(leg);
       out.truth = PropagatePose(out.truth, counts_left, counts_right, def.robot);
       est.Predict(counts_left, counts_right);
       if (step % kStepsPerScan != kStepsPerScan - 1) continue;
-      std::vector<RangeReading> scan;
-      int valid = 0;
-      for (const SensorModel& s : def.robot.sensors) {
-        const BeamRay ray = MakeBeamRay(out.truth, s);
-        const std::optional<double> d = CastRay(ray.origin, ray.beam_rad, run.walls);
-        RangeReading r;
-        if (d) {
-          const double z = *d + s.noise_rel * *d * noise.Gaussian();
-          if (z > s.max_range_m) {
-            r.status = RangeReading::Status::kNoReturn;
-          } else if (z < s.min_range_m) {
-            r.status = RangeReading::Status::kInvalid;
-          } else {
-            r.status = RangeReading::Status::kValid;
-            r.range_m = z;
-            ++valid;
-          }
-        }
-        scan.push_back(r);
-      }
+      const std::vector<RangeReading> scan = ConstructedScan(out.truth, def.robot.sensors, run.walls, noise);
+      const auto valid = std::count_if(scan.begin(), scan.end(), [](const RangeReading& r) { return r.valid(); });
       est.Update(scan, nullptr);
       out.max_hypotheses = std::max(out.max_hypotheses, est.hypotheses());
-      ambiguity = est.hypotheses() > 1 ? ambiguity + valid : 0;
+      ambiguity = est.hypotheses() > 1 ? ambiguity + static_cast<int>(valid) : 0;
       out.longest_ambiguity_beams = std::max(out.longest_ambiguity_beams, ambiguity);
     }
   }
@@ -388,10 +366,7 @@ TEST(ScenarioEstimatorTest, SameInputsGiveIdenticalOutputs) {
   ScenarioEstimator a(def), b(def);
   Drive(run, a, def);
   Drive(run, b, def);
-  EXPECT_EQ(a.pose().x, b.pose().x);
-  EXPECT_EQ(a.pose().y, b.pose().y);
-  EXPECT_EQ(a.map().size(), b.map().size());
-  EXPECT_EQ(a.decisions().size(), b.decisions().size());
+  ExpectSameEstimate(a, b);
 }
 
 }  // namespace

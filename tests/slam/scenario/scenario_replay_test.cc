@@ -22,7 +22,9 @@
 namespace irslam::slam::scenario {
 namespace {
 
-using constructed::CastRay;
+using constructed::ConstructedScan;
+using constructed::CountStream;
+using constructed::ExpectSameEstimate;
 using constructed::Leg;
 using constructed::Segment;
 
@@ -73,40 +75,15 @@ std::vector<Trace> Drive(const std::vector<ScenarioEstimator*>& ests, const Esti
   RandomStream noise(seed, "scenario replay test range noise");
   std::vector<Trace> traces(ests.size());
   Eigen::Vector3d truth(def.start.x, def.start.y, def.start.theta_rad);
-  const double mpc = def.robot.metres_per_count();
-  double acc_left = 0.0, acc_right = 0.0;
+  CountStream counts(def.robot);
   int step = 0;
   for (const Leg& leg : Laps(laps)) {
     for (int k = 0; k < leg.steps; ++k, ++step) {
-      acc_left += (leg.ds_m - 0.5 * leg.dtheta_rad * def.robot.wheel_base_m) / mpc;
-      acc_right += (leg.ds_m + 0.5 * leg.dtheta_rad * def.robot.wheel_base_m) / mpc;
-      const auto left = static_cast<std::int32_t>(std::lround(acc_left));
-      const auto right = static_cast<std::int32_t>(std::lround(acc_right));
-      acc_left -= left;
-      acc_right -= right;
+      const auto [left, right] = counts.Step(leg);
       truth = PropagatePose(truth, left, right, def.robot);
       for (ScenarioEstimator* e : ests) e->Predict(left, right);
       if (step % kStepsPerScan != kStepsPerScan - 1) continue;
-      std::vector<RangeReading> scan;
-      for (const SensorModel& s : def.robot.sensors) {
-        const BeamRay ray = MakeBeamRay(truth, s);
-        const std::optional<double> d = CastRay(ray.origin, ray.beam_rad, walls);
-        RangeReading r;
-        const double u = noise.Uniform(0.0, 1.0);
-        if (u < kClutter) {  // a spurious return anywhere in the sensor's span
-          r.status = RangeReading::Status::kValid;
-          r.range_m = s.min_range_m + (s.max_range_m - s.min_range_m) * u / kClutter;
-        } else if (d) {
-          const double z = *d + s.noise_rel * *d * noise.Gaussian();
-          if (z > s.max_range_m) {
-            r.status = RangeReading::Status::kNoReturn;
-          } else if (z >= s.min_range_m) {
-            r.status = RangeReading::Status::kValid;
-            r.range_m = z;
-          }
-        }
-        scan.push_back(r);
-      }
+      const std::vector<RangeReading> scan = ConstructedScan(truth, def.robot.sensors, walls, noise, kClutter);
       for (std::size_t i = 0; i < ests.size(); ++i) {
         ests[i]->Update(scan, nullptr);
         traces[i].poses.push_back(ests[i]->pose());
@@ -117,8 +94,8 @@ std::vector<Trace> Drive(const std::vector<ScenarioEstimator*>& ests, const Esti
   return traces;
 }
 
-void ExpectSameEstimate(const ScenarioEstimator& a, const Trace& ta, const ScenarioEstimator& b,
-                        const Trace& tb) {
+void ExpectSameRun(const ScenarioEstimator& a, const Trace& ta, const ScenarioEstimator& b,
+                   const Trace& tb) {
   ASSERT_EQ(ta.poses.size(), tb.poses.size());
   for (std::size_t k = 0; k < ta.poses.size(); ++k) {
     ASSERT_EQ(ta.hypotheses[k], tb.hypotheses[k]) << "scan " << k;
@@ -127,32 +104,7 @@ void ExpectSameEstimate(const ScenarioEstimator& a, const Trace& ta, const Scena
     ASSERT_EQ(ta.poses[k].y, tb.poses[k].y) << "scan " << k;
     ASSERT_EQ(ta.poses[k].theta_rad, tb.poses[k].theta_rad) << "scan " << k;
   }
-  const std::vector<BeamDecision> da = a.decisions();
-  const std::vector<BeamDecision> db = b.decisions();
-  ASSERT_EQ(da.size(), db.size());
-  for (std::size_t k = 0; k < da.size(); ++k) {
-    EXPECT_EQ(da[k].scan, db[k].scan);
-    EXPECT_EQ(da[k].sensor, db[k].sensor);
-    EXPECT_EQ(da[k].kind, db[k].kind) << "decision " << k;
-    EXPECT_EQ(da[k].feature_id, db[k].feature_id) << "decision " << k;
-  }
-  const std::vector<MapFeature> ma = a.map();
-  const std::vector<MapFeature> mb = b.map();
-  ASSERT_EQ(ma.size(), mb.size());
-  for (std::size_t k = 0; k < ma.size(); ++k) {
-    EXPECT_EQ(ma[k].type, mb[k].type);
-    EXPECT_EQ(ma[k].id, mb[k].id);
-    EXPECT_TRUE(ma[k].params == mb[k].params) << "feature " << k;
-    EXPECT_TRUE(ma[k].covariance == mb[k].covariance) << "feature " << k;
-    EXPECT_EQ(ma[k].extent_min, mb[k].extent_min);
-    EXPECT_EQ(ma[k].extent_max, mb[k].extent_max);
-  }
-  EXPECT_TRUE(a.best().filter.covariance() == b.best().filter.covariance());
-  const ScenarioCounters& ca = a.scenario_counters();
-  const ScenarioCounters& cb = b.scenario_counters();
-  EXPECT_EQ(ca.commits, cb.commits);
-  EXPECT_EQ(ca.beams_dropped, cb.beams_dropped);
-  EXPECT_EQ(ca.replays, cb.replays);
+  ExpectSameEstimate(a, b);
 }
 
 class ScenarioReplayTest : public ::testing::TestWithParam<std::uint64_t> {};
@@ -176,8 +128,8 @@ TEST_P(ScenarioReplayTest, ReplayFromTheDisputedScanIsTheReplayFromTheRoot) {
   EXPECT_LT(ck.scans_replayed, root.scans_replayed);
   EXPECT_LE(small.scenario_counters().checkpoint_bytes_max, 2 * 8 * (n * n + n));
 
-  ExpectSameEstimate(from_root, t[0], kept, t[1]);
-  ExpectSameEstimate(from_root, t[0], small, t[2]);
+  ExpectSameRun(from_root, t[0], kept, t[1]);
+  ExpectSameRun(from_root, t[0], small, t[2]);
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, ScenarioReplayTest, ::testing::Values(1, 2, 3));
