@@ -143,25 +143,16 @@ void CoverageEvaluator::Add(const StepRecord& s) {
   const double f = tracker_.fraction();
   if (!m_.time_to_50_s && f >= 0.5) m_.time_to_50_s = s.time_s;
   if (!m_.time_to_90_s && f >= 0.9) m_.time_to_90_s = s.time_s;
-  if (s.bumper && !was_bumped_) {
-    ++second.bump_onsets;
-    ++bump_total_;
-  }
+  if (s.bumper && !was_bumped_) ++second.bump_onsets;
   was_bumped_ = s.bumper;
   if (started_) {
     const double dt = s.time_s - last_time_s_;
     if (dt > 0.0) {
       const std::int64_t dt_us = std::llround(dt * 1e6);
-      if (s.bumper) {  // held over the interval that ends with this step
-        second.pressed_us += dt_us;
-        m_.bumper_pressed_s += dt;
-      }
+      if (s.bumper) second.pressed_us += dt_us;  // held over the interval that ends with this step
       const double speed = Distance(s.truth.translation(), last_truth_.translation()) / dt;
       const double turn = std::abs(WrapAngle(s.truth.theta_rad - last_truth_.theta_rad)) / dt;
-      if (speed < traps_.pivot_max_speed_m_s && turn > traps_.pivot_min_turn_rad_s) {
-        second.pivot_us += dt_us;
-        m_.in_place_turning_s += dt;
-      }
+      if (speed < traps_.pivot_max_speed_m_s && turn > traps_.pivot_min_turn_rad_s) second.pivot_us += dt_us;
     }
   }
   started_ = true;
@@ -177,7 +168,16 @@ CoverageMetrics CoverageEvaluator::Finish(CoverageGrid* grid) const {
   std::vector<SecondBin> bins = seconds_;
   bins.resize(std::max(seconds, bins.size()));
   m.floor_coverage_fraction = tracker_.fraction();
-  m.bumps_per_minute = duration_s > 0.0 ? bump_total_ / (duration_s / 60.0) : 0.0;
+  // The run's totals are the sums of its seconds.
+  SecondBin total;
+  for (const SecondBin& b : bins) {
+    total.pivot_us += b.pivot_us;
+    total.pressed_us += b.pressed_us;
+    total.bump_onsets += b.bump_onsets;
+  }
+  m.bumps_per_minute = duration_s > 0.0 ? total.bump_onsets / (duration_s / 60.0) : 0.0;
+  m.bumper_pressed_s = static_cast<double>(total.pressed_us) * 1e-6;
+  m.in_place_turning_s = static_cast<double>(total.pivot_us) * 1e-6;
 
   // Sliding windows of whole seconds.
   const auto w = static_cast<std::size_t>(std::llround(traps.window_s));

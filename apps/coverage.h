@@ -131,7 +131,6 @@ class CoverageEvaluator {
     int bump_onsets{0};
   };
   std::vector<SecondBin> seconds_;
-  int bump_total_{0};
   bool was_bumped_{false};
   bool started_{false};
   double last_time_s_{0.0};
