@@ -290,7 +290,7 @@ void VacuumController::OnContactInFill() {
 
 bool VacuumController::Confined(double time_s) {
   const Vec2 p = odometry_.pose().translation();
-  if (recent_.empty() || time_s - recent_.back().time_s >= 0.5) recent_.push_back({time_s, p});
+  if (recent_.empty() || time_s - recent_.back().time_s >= 0.5) recent_.push_back({time_s, p, false});
   while (!recent_.empty() && time_s - recent_.front().time_s > kConfinedWindow_s) recent_.pop_front();
   if (time_s - last_escape_s_ < kConfinedWindow_s || recent_.empty() ||
       time_s - recent_.front().time_s < kConfinedWindow_s - 0.5) {
