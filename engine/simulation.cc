@@ -12,6 +12,16 @@
 #include "engine/ir_sensor.h"
 #include "engine/wheel.h"
 
+// Box2D 2.4 times every b2World::Step for its b2Profile (b2World::GetProfile, which irslam
+// never reads) with b2Timer, i.e. about ten gettimeofday calls per physics step: 12 % of the
+// loop's CPU in the largest shipped apartment (perf, `bench/loop_profile
+// apartments/r2v_07343bab_complex scenario 3 dense vacuum`). These definitions take the place
+// of the shared library's (ELF symbol interposition: the executable's definition of an
+// exported symbol wins, as an executable's malloc does), so the timers cost nothing and the
+// profile reads zero. Nothing the simulation computes depends on them.
+void b2Timer::Reset() {}
+float b2Timer::GetMilliseconds() const { return 0.0f; }
+
 namespace irslam::engine {
 namespace {
 
