@@ -39,8 +39,14 @@ double SweptFloorMemory::Sweep(double time_s, Vec2 position) {
     }
   }
   const double area = added * cell_m_ * cell_m_;
-  if (added > 0) gains_.push_back({time_s, area});
-  while (!gains_.empty() && time_s - gains_.front().time_s > kHistory_s) gains_.pop_front();
+  if (added > 0) {
+    gains_.push_back({time_s, area});
+    ++gains_pushed_;
+  }
+  while (!gains_.empty() && time_s - gains_.front().time_s > kHistory_s) {
+    gains_.pop_front();
+    ++gains_popped_;
+  }
   return area;
 }
 
@@ -58,10 +64,32 @@ void SweptFloorMemory::MarkObstacle(Vec2 p) { obstacles_.insert(KeyOf(p)); }
 bool SweptFloorMemory::Obstacle(Vec2 p) const { return obstacles_.count(KeyOf(p)) > 0; }
 
 double SweptFloorMemory::NewAreaSince(double time_s, double window_s) const {
+  // The window holds a suffix of gains_. Asked again later for the same window with no gain
+  // added and the suffix's oldest gain still inside, the suffix — and so its sum, added
+  // newest first — is the same: the answer is the one kept, bit for bit.
+  WindowSum* kept = nullptr;
+  for (WindowSum& w : window_sums_) {
+    if (w.window_s == window_s) kept = &w;
+  }
+  if (kept != nullptr && kept->pushed == gains_pushed_ && time_s >= kept->time_s &&
+      kept->first >= gains_popped_ &&
+      (kept->first == gains_pushed_ ||
+       time_s - gains_[static_cast<std::size_t>(kept->first - gains_popped_)].time_s <= window_s)) {
+    kept->time_s = time_s;
+    return kept->area_m2;
+  }
   double area = 0.0;
+  std::uint64_t first = gains_pushed_;
   for (auto it = gains_.rbegin(); it != gains_.rend() && time_s - it->time_s <= window_s; ++it) {
     area += it->area_m2;
+    --first;
   }
+  if (kept == nullptr) {
+    if (window_sums_.size() >= kWindowSumsKept) window_sums_.erase(window_sums_.begin());
+    window_sums_.push_back({});
+    kept = &window_sums_.back();
+  }
+  *kept = {window_s, time_s, gains_pushed_, first, area};
   return area;
 }
 

@@ -82,6 +82,18 @@ class SweptFloorMemory {
     double area_m2;
   };
   std::deque<Gain> gains_;  // new area per Sweep call that found some, the last 10 minutes
+  std::uint64_t gains_pushed_{0}, gains_popped_{0};  // gains_[k] is gain number gains_popped_ + k
+  // The latest answer of NewAreaSince per window length (a controller asks for a few, every
+  // step): the window's gains were numbers [first, pushed).
+  struct WindowSum {
+    double window_s{0.0};
+    double time_s{0.0};
+    std::uint64_t pushed{0};
+    std::uint64_t first{0};
+    double area_m2{0.0};
+  };
+  static constexpr std::size_t kWindowSumsKept = 4;
+  mutable std::vector<WindowSum> window_sums_;
 };
 
 }  // namespace irslam::engine

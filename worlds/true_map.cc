@@ -358,7 +358,15 @@ void ValidateWorldGeometry(const World& world) {
 int NearestTrueWall(const TrueMap& map, Vec2 p, double tolerance_m) {
   int best = -1;
   double best_distance = tolerance_m;
+  // A wall whose bounding box, grown by the tolerance, does not hold p is farther than the
+  // tolerance (with a micrometre to spare for the rounding of the distance below), so it can
+  // be skipped without its distance: the same answer, without a hypot per wall and beam.
+  const double reach_m = tolerance_m + 1e-6;
   for (const TrueWall& wall : map.walls) {
+    if (p.x < std::min(wall.a.x, wall.b.x) - reach_m || p.x > std::max(wall.a.x, wall.b.x) + reach_m ||
+        p.y < std::min(wall.a.y, wall.b.y) - reach_m || p.y > std::max(wall.a.y, wall.b.y) + reach_m) {
+      continue;
+    }
     const Vec2 d = wall.b - wall.a;
     const double len2 = Dot(d, d);
     const double t = len2 > 0.0 ? std::clamp(Dot(p - wall.a, d) / len2, 0.0, 1.0) : 0.0;

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "core/angle.h"
 
@@ -27,6 +29,43 @@ TEST(SweptFloorMemoryTest, AStraightRunSweepsAStripOfTheFootprintsWidth) {
   EXPECT_EQ(again, 0.0);
   EXPECT_EQ(memory.NewAreaSince(15.0, 5.0), 0.0);
   EXPECT_NEAR(memory.NewAreaSince(15.0, 15.0), area, 1e-12);
+}
+
+// NewAreaSince keeps its latest answer per window length; asked every step, as the vacuum
+// asks, it must still equal the sum of the gains Sweep returned within the window, added
+// newest first (bit for bit), through gains arriving, gains leaving the window, empty windows
+// and several window lengths asked in turn.
+TEST(SweptFloorMemoryTest, NewAreaSinceAskedEveryStepIsTheSumOfTheWindowsGains) {
+  SweptFloorMemory memory(0.17, 0.10);
+  std::vector<std::pair<double, double>> gains;  // (time, area) of every Sweep that found some
+  const auto expected = [&gains](double t, double window_s) {
+    double area = 0.0;
+    for (auto it = gains.rbegin(); it != gains.rend() && t - it->first <= window_s; ++it) area += it->second;
+    return area;
+  };
+  int checked = 0, nonzero = 0;
+  for (int k = 0; k <= 6000; ++k) {
+    const double t = 0.01 * k;
+    // Out along x for 20 s, a 10 s stop, back over the same strip, then new floor along y.
+    Vec2 p{0.0, 0.0};
+    if (t < 20.0) p = {0.1 * t, 0.0};
+    else if (t < 30.0) p = {2.0, 0.0};
+    else if (t < 50.0) p = {2.0 - 0.1 * (t - 30.0), 0.0};
+    else p = {0.0, 0.1 * (t - 50.0)};
+    if (k % 2 == 0) {  // a sweep every 2 steps
+      const double a = memory.Sweep(t, p);
+      if (a > 0.0) gains.emplace_back(t, a);
+    }
+    for (double window_s : {2.0, 20.0, 40.0}) {
+      const double got = memory.NewAreaSince(t, window_s);
+      ASSERT_EQ(got, expected(t, window_s)) << "t = " << t << " s, window " << window_s << " s";
+      ++checked;
+      nonzero += got > 0.0 ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(checked, 3 * 6001);
+  EXPECT_GT(nonzero, 0);
+  EXPECT_LT(nonzero, checked);  // empty windows were asked too (the stop, the way back)
 }
 
 TEST(SweptFloorMemoryTest, UnsweptFractionLooksAlongARay) {
