@@ -227,17 +227,22 @@ const StateBlock& EkfSlam::MapFeatureBlock(int feature_id, const char* caller) c
   return *block;
 }
 
-RangePrediction EkfSlam::PredictBeamRange(int feature_id, CornerSegment segment,
-                                          int sensor) const {
-  int ray = 0;
-  return LatestBeamRange(MapFeatureBlock(feature_id, "EkfSlam::PredictBeamRange"), segment, sensor, ray);
+EkfSlam::BeamStart EkfSlam::PredictBeamStart(int feature_id, CornerSegment segment, int sensor) const {
+  BeamStart start{feature_id, segment, sensor, 0, {}};
+  start.latest = LatestBeamRange(MapFeatureBlock(feature_id, "EkfSlam::PredictBeamStart"), segment, sensor, start.ray);
+  return start;
 }
 
 BeamObservation EkfSlam::PredictBeam(int feature_id, CornerSegment segment, int sensor,
                                      double range_m) const {
-  const StateBlock& block = MapFeatureBlock(feature_id, "EkfSlam::PredictBeam");
-  int ray = 0;
-  const RangePrediction latest = LatestBeamRange(block, segment, sensor, ray);
+  return PredictBeam(PredictBeamStart(feature_id, segment, sensor), range_m);
+}
+
+BeamObservation EkfSlam::PredictBeam(const BeamStart& start, double range_m) const {
+  const StateBlock& block = MapFeatureBlock(start.feature_id, "EkfSlam::PredictBeam");
+  const int feature_id = start.feature_id, sensor = start.sensor, ray = start.ray;
+  const CornerSegment segment = start.segment;
+  const RangePrediction& latest = start.latest;
   const SensorModel& model = robot_.sensors[sensor];
 
   BeamObservation obs;

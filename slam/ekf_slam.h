@@ -153,10 +153,21 @@ class EkfSlam {
   // Linearises one beam on feature `feature_id` (segment ignored for walls).
   BeamObservation PredictBeam(int feature_id, CornerSegment segment, int sensor,
                               double range_m) const;
-  // PredictBeam's prediction at the latest estimate alone (range, validity, where the beam
-  // meets the feature; no FEJ Jacobians): the same values as PredictBeam's predicted_m, valid
-  // and along_m, for rejecting features before linearising.
-  RangePrediction PredictBeamRange(int feature_id, CornerSegment segment, int sensor) const;
+  // PredictBeam's prediction at the latest estimate alone (`latest`: range, validity, where
+  // the beam meets the feature; no FEJ Jacobians), for rejecting features before
+  // linearising, with what PredictBeam needs to finish it (the spot's ray), so that a feature
+  // that passes is not predicted again: PredictBeam(PredictBeamStart(id, segment, sensor),
+  // range) is PredictBeam(id, segment, sensor, range), bit for bit, while the filter is
+  // unchanged in between.
+  struct BeamStart {
+    int feature_id{-1};
+    CornerSegment segment{CornerSegment::kA};
+    int sensor{0};
+    int ray{0};
+    RangePrediction latest;
+  };
+  BeamStart PredictBeamStart(int feature_id, CornerSegment segment, int sensor) const;
+  BeamObservation PredictBeam(const BeamStart& start, double range_m) const;
   // S = H P Hᵀ + R of a set of beams (correlated through the pose and shared features).
   Eigen::MatrixXd InnovationCovariance(std::span<const BeamObservation> beams) const;
   // νᵀ S⁻¹ ν.
@@ -253,7 +264,7 @@ class EkfSlam {
   // The block of map feature `feature_id`; throws std::out_of_range naming `caller` when
   // there is none (no block of that id, or it is not a wall or a corner).
   const StateBlock& MapFeatureBlock(int feature_id, const char* caller) const;
-  // The latest-estimate prediction of PredictBeam and PredictBeamRange; `ray`: the spot's ray.
+  // The latest-estimate prediction of PredictBeamStart; `ray`: the spot's ray.
   RangePrediction LatestBeamRange(const StateBlock& block, CornerSegment segment, int sensor,
                                   int& ray) const;
   // The update given M = P Hᵀ and S = H P Hᵀ + R: gain, mean, Joseph-form covariance.

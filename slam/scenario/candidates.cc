@@ -183,11 +183,11 @@ std::vector<PredictedHit> PredictHits(const ScenarioBranch& branch, int sensor,
     if (std::abs(WallSignedDistance(l.wall, origin)) > model.max_range_m) continue;
     // Most features in reach are rejected here: test the prediction at the latest estimate
     // before linearising (PredictBeam's valid and along_m are this prediction's).
-    const RangePrediction latest = f.PredictBeamRange(b.id, segment, sensor);
+    const EkfSlam::BeamStart start = f.PredictBeamStart(b.id, segment, sensor);
     const bool closed = branch.closed_segments.contains({b.id, segment});
-    if (!latest.valid || !WithinExtent(b, segment, latest.along_m, closed, o)) continue;
+    if (!start.latest.valid || !WithinExtent(b, segment, start.latest.along_m, closed, o)) continue;
     PredictedHit h;
-    h.obs = f.PredictBeam(b.id, segment, sensor, 0.0);
+    h.obs = f.PredictBeam(start, 0.0);
     h.S = f.InnovationCovariance(std::span(&h.obs, 1))(0, 0);
     h.in_range = h.obs.predicted_m >= model.min_range_m &&
                  h.obs.predicted_m <= model.max_range_m - o.missed_range_margin_m;
