@@ -152,6 +152,12 @@ const std::vector<Field>& Schema() {
     f.push_back(Number("estimator.contact_slip_correlation",
                        [](RunConfig& c) -> double& { return c.contact_slip_correlation; }, 0.0, 1.0,
                        "correlation of the two wheels' contact slip"));
+    f.push_back(Number("estimator.contact_impact_heading_sigma_rad",
+                       [](RunConfig& c) -> double& { return c.contact_impact_heading_sigma_rad; }, 0.0, 1.0,
+                       "heading sigma of a contact's impact (rad)"));
+    f.push_back(Number("estimator.contact_impact_along_sigma_m",
+                       [](RunConfig& c) -> double& { return c.contact_impact_along_sigma_m; }, 0.0, 0.5,
+                       "travel sigma of a contact's impact (m)"));
     f.push_back(Flag("estimator.model_quantisation", [](RunConfig& c) -> bool& { return c.model_quantisation; }));
     // The odometry noise: "calibrated" (this build's constants for the mode, shown) or given.
     f.push_back({"estimator.odometry_noise",

@@ -88,6 +88,8 @@ slam::EstimatorDef MakeEstimatorDef(const worlds::World& world, const RunConfig&
   if (config.estimate_wheels) def.odometry.wheel_scale_sigma_rel = config.wheel_radius_tolerance_rel;
   def.odometry.contact_slip_sigma_rel = config.contact_slip_sigma_rel;
   def.odometry.contact_slip_correlation = config.contact_slip_correlation;
+  def.odometry.contact_impact_heading_sigma_rad = config.contact_impact_heading_sigma_rad;
+  def.odometry.contact_impact_along_sigma_m = config.contact_impact_along_sigma_m;
   def.odometry.count_quantisation = config.model_quantisation;
   def.scenario = config.scenario;
   def.wall_init = config.wall_init;

@@ -95,6 +95,11 @@ struct RunConfig {
   // pinned head-on or wedged while pivoting slips both wheels fully and together. 0: the
   // wheels slip independently.
   double contact_slip_correlation{0.0};
+  // The impact of a contact, added at its onset (slam::OdometryNoise::contact_impact_*): σ of
+  // the heading (rad) and of the travel (m) the obstacle gives the body while the wheels
+  // count on. 0: not modelled.
+  double contact_impact_heading_sigma_rad{0.0};
+  double contact_impact_along_sigma_m{0.0};
   // The estimator reports the count quantisation's bounded pose error with the pose
   // (slam::OdometryNoise::count_quantisation): the counts are floors of the wheel angles, so
   // the pose lags by up to a count from the first interval on, while the known start pose

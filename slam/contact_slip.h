@@ -32,21 +32,42 @@
 
 #include <Eigen/Core>
 
+#include "slam/robot_model.h"
+
 namespace irslam::slam {
+
+// The impact of a contact (OdometryNoise::contact_impact_*) as count covariance of the
+// episode's first interval: heading θ = (e_R − e_L)·m/b and travel s = (e_R + e_L)·m/2 for
+// count errors e (m metres per count, b the wheel base), so σ_θ and σ_s are
+//   Q = (σ_d²/4) [[1, −1], [−1, 1]] + (σ_Σ²/4) [[1, 1], [1, 1]],
+//   σ_d = σ_θ b / m,  σ_Σ = 2 σ_s / m   (Var(e_R − e_L) = σ_d², Var(e_R + e_L) = σ_Σ²).
+inline Eigen::Matrix2d ContactImpactCountCovariance(const OdometryNoise& noise, const RobotModel& robot) {
+  const double m = robot.metres_per_count();
+  const double d = noise.contact_impact_heading_sigma_rad * robot.wheel_base_m / m;
+  const double sum = 2.0 * noise.contact_impact_along_sigma_m / m;
+  Eigen::Matrix2d q;
+  q << 0.25 * (d * d + sum * sum), 0.25 * (sum * sum - d * d),
+       0.25 * (sum * sum - d * d), 0.25 * (d * d + sum * sum);
+  return q;
+}
 
 class ContactSlip {
  public:
-  // sigma_rel: σ_s; correlation: ρ in [0, 1] of the two wheels' scale errors.
-  explicit ContactSlip(double sigma_rel = 0.0, double correlation = 0.0)
-      : sigma_rel_(sigma_rel), correlation_(correlation) {}
+  // sigma_rel: σ_s; correlation: ρ in [0, 1] of the two wheels' scale errors; impact: the
+  // count covariance added at the first interval of each episode (ContactImpactCountCovariance).
+  explicit ContactSlip(double sigma_rel = 0.0, double correlation = 0.0,
+                       const Eigen::Matrix2d& impact = Eigen::Matrix2d::Zero())
+      : sigma_rel_(sigma_rel), correlation_(correlation), impact_(impact) {}
 
   // The extra count covariance (counts², left/right) of the interval with these counts, the
   // bumper pressed or not during it. Released: the episode ends, nothing is added.
   Eigen::Matrix2d Next(bool pressed, double counts_left, double counts_right) {
     Eigen::Matrix2d q = Eigen::Matrix2d::Zero();
+    const bool onset = pressed && !was_pressed_;
+    was_pressed_ = pressed;
     if (!pressed || sigma_rel_ <= 0.0) {
       total_left_ = total_right_ = total_norm_ = 0.0;
-      return q;
+      return onset ? impact_ : q;
     }
     const double v = sigma_rel_ * sigma_rel_;
     const double left = total_left_ + std::abs(counts_left);
@@ -66,7 +87,7 @@ class ContactSlip {
       }
       q = (1.0 - correlation_) * q + correlation_ * common;
     }
-    return q;
+    return onset ? Eigen::Matrix2d(q + impact_) : q;
   }
 
  private:
@@ -74,6 +95,8 @@ class ContactSlip {
   double correlation_;
   double total_left_{0.0}, total_right_{0.0};  // Σ |u| of the current episode
   double total_norm_{0.0};                     // Σ ‖u‖ of the current episode
+  Eigen::Matrix2d impact_;
+  bool was_pressed_{false};
 };
 
 }  // namespace irslam::slam

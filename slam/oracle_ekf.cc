@@ -15,7 +15,8 @@ OracleEkf::OracleEkf(const EstimatorDef& def, OracleTopology topology)
     : def_(def),
       topology_(std::move(topology)),
       filter_(MakeFilter(def, def.max_incidence_rad)),
-      slip_(def.odometry.contact_slip_sigma_rel, def.odometry.contact_slip_correlation),
+      slip_(def.odometry.contact_slip_sigma_rel, def.odometry.contact_slip_correlation,
+            ContactImpactCountCovariance(def.odometry, def.robot)),
       rectilinear_(def.rectilinear) {}
 
 std::string_view OracleEkf::name() const {

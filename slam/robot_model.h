@@ -87,6 +87,14 @@ struct OdometryNoise {
   // pinned head-on or wedged while pivoting, both wheels slip fully and together); 0: the
   // wheels slip independently.
   double contact_slip_correlation{0.0};
+  // The impact of a contact (an extension, docs/estimator_extensions.md): as the bumper
+  // closes, the body is stopped and turned by the obstacle while the wheels are still
+  // counting, an error of the pose that no count scale describes (measured from the truth:
+  // 0.47° of heading and 3 mm along the path per bump, r.m.s., slam/contact_slip.h). The
+  // first interval of a contact episode adds count noise of these σ to the pose's
+  // heading (the wheels' difference) and travel (their sum); 0: none.
+  double contact_impact_heading_sigma_rad{0.0};
+  double contact_impact_along_sigma_m{0.0};
   // The counts are floors of each wheel's angle (engine/wheel.h), so the true wheel angles
   // lead the counted ones by e ∈ [0, 1)² counts: a bounded error of the pose now, not a random
   // walk (it telescopes over intervals). true: the reported pose covariance adds its second

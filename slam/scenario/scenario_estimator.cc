@@ -60,7 +60,8 @@ ScenarioEstimator::ScenarioEstimator(const EstimatorDef& def)
 ScenarioEstimator::ScenarioEstimator(const EstimatorDef& def, std::size_t checkpoint_budget_bytes)
     : def_(def),
       options_(def.scenario),
-      slip_(def.odometry.contact_slip_sigma_rel, def.odometry.contact_slip_correlation),
+      slip_(def.odometry.contact_slip_sigma_rel, def.odometry.contact_slip_correlation,
+            ContactImpactCountCovariance(def.odometry, def.robot)),
       checkpoint_budget_bytes_(checkpoint_budget_bytes) {
   Validate(options_);
   def_.wall_init.min_spread_m = std::max(def_.wall_init.min_spread_m, options_.track_min_spread_m);

@@ -57,6 +57,33 @@ TEST(ContactSlipTest, TheFiltersHeadingVarianceGrowsByTheEpisodesTurn) {
   EXPECT_NEAR(filter.pose_covariance()(2, 2), expected, 1e-9 * expected);
 }
 
+// The impact term (OdometryNoise::contact_impact_*): at a contact's onset the filter's
+// heading variance grows by σ_θ² and its travel variance by σ_s², once per episode, whatever
+// the counts of the interval (here none: the body stopped and the wheels with it).
+TEST(ContactSlipTest, ImpactAddsItsHeadingAndTravelVarianceOnceAtEachOnset) {
+  RobotModel robot;
+  OdometryNoise noise{0.0, 0.0};
+  noise.contact_impact_heading_sigma_rad = 0.01;
+  noise.contact_impact_along_sigma_m = 0.003;
+  const Eigen::Matrix2d q = ContactImpactCountCovariance(noise, robot);
+  // By hand: Var(e_R − e_L) (m/b)² = σ_θ², Var(e_R + e_L) (m/2)² = σ_s².
+  const double m = robot.metres_per_count(), b = robot.wheel_base_m;
+  EXPECT_NEAR((q(0, 0) + q(1, 1) - 2.0 * q(0, 1)) * (m / b) * (m / b), 1e-4, 1e-15);
+  EXPECT_NEAR((q(0, 0) + q(1, 1) + 2.0 * q(0, 1)) * (m / 2.0) * (m / 2.0), 9e-6, 1e-17);
+
+  EkfSlam filter(robot, noise, JacobianMode::kFej, Pose2{});  // heading 0: travel is along x
+  ContactSlip slip(0.0, 0.0, q);
+  EXPECT_EQ(slip.Next(false, 0.0, 0.0), Eigen::Matrix2d::Zero());
+  for (int k = 0; k < 5; ++k) filter.Predict(0.0, 0.0, slip.Next(true, 0.0, 0.0));  // one episode
+  EXPECT_NEAR(filter.pose_covariance()(2, 2), 1e-4, 1e-12);
+  EXPECT_NEAR(filter.pose_covariance()(0, 0), 9e-6, 1e-13);
+  EXPECT_NEAR(filter.pose_covariance()(1, 1), 0.0, 1e-15);
+  filter.Predict(0.0, 0.0, slip.Next(false, 0.0, 0.0));  // released
+  filter.Predict(0.0, 0.0, slip.Next(true, 0.0, 0.0));   // the next contact
+  EXPECT_NEAR(filter.pose_covariance()(2, 2), 2e-4, 1e-12);
+  EXPECT_NEAR(filter.pose_covariance()(0, 0), 1.8e-5, 1e-13);
+}
+
 TEST(ContactSlipTest, CommonModeGivesTheCorrelatedEpisodesCovariance) {
   // Pushing at a constant ratio, 3 and 4 counts per interval for 10 intervals, σ_s = 0.5,
   // ρ = 0.8: S = U = (30, 40), so by hand
