@@ -149,10 +149,7 @@ void VacuumController::EndEdge() {
 
 void VacuumController::StartEscape(double time_s, double far_m) {
   ++counters_.escapes;
-  if (behaviour_ == Behaviour::kSeek) {
-    failed_goals_.push_back(
-        {time_s, seek_.goal + SweptFloorMemory::kFrontierReach_m * UnitVector(seek_.heading_rad), false});
-  }
+  if (behaviour_ == Behaviour::kSeek) GiveUpSeekGoal();
   frontier_run_ = false;
   retrace_from_m_ = time_s - last_escape_s_ < kEscapeRepeat_s ? 2.0 * retrace_from_m_ : far_m;
   retrace_from_m_ = std::min(retrace_from_m_, 6.0);
@@ -218,10 +215,14 @@ void VacuumController::EndSeek(bool reached) {
     frontier_run_ = true;
     return;
   }
+  GiveUpSeekGoal();
+  StartBackUpAndTurn(kBounceBackUp_m, ChooseBounceTurn(), After::kStraight);
+}
+
+void VacuumController::GiveUpSeekGoal() {
   failed_goals_.push_back(
       {time_s_, seek_.goal + SweptFloorMemory::kFrontierReach_m * UnitVector(seek_.heading_rad), false});
   while (!failed_goals_.empty() && time_s_ - failed_goals_.front().time_s > kSeekFailedFor_s) failed_goals_.pop_front();
-  StartBackUpAndTurn(kBounceBackUp_m, ChooseBounceTurn(), After::kStraight);
 }
 
 void VacuumController::Avoid(Vec2 place, bool edge_blocked) {

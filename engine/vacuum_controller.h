@@ -112,6 +112,8 @@ class VacuumController : public Controller {
   // within reach, or none tried lately). `replan`: the same seek goes on from here.
   bool StartSeek(bool replan);
   void EndSeek(bool reached);
+  // The current seek's goal is not sought again for a while (GoalExcluded).
+  void GiveUpSeekGoal();
   bool GoalExcluded(Vec2 goal) const;
   void OnContactInFill();
   double ChooseBounceTurn();
