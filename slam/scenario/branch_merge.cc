@@ -64,27 +64,25 @@ Small CovarianceBlockOf(const EkfSlam& f, int offset, int dim) {
 bool MapsAgree(const ScenarioBranch& a, const ScenarioBranch& b, const ScenarioOptions& o) {
   const EkfSlam& fa = a.filter;
   const EkfSlam& fb = b.filter;
-  // Cheap keys first: the same number of map features of each kind (the test below needs a
-  // one-to-one match of kinds).
-  std::array<int, 5> count_a{}, count_b{};
+  std::vector<FeatureView> va, vb;
+  std::array<int, 5> count_a{}, count_b{};  // map features of each kind
   for (const StateBlock& s : fa.blocks()) {
-    if (IsMapFeature(s)) ++count_a[static_cast<int>(s.kind)];
+    if (!IsMapFeature(s)) continue;
+    va.push_back({s.kind, s.offset, s.dim, s.anchor});
+    ++count_a[static_cast<int>(s.kind)];
   }
   for (const StateBlock& s : fb.blocks()) {
-    if (IsMapFeature(s)) ++count_b[static_cast<int>(s.kind)];
+    if (!IsMapFeature(s)) continue;
+    vb.push_back({s.kind, s.offset, s.dim, s.anchor});
+    ++count_b[static_cast<int>(s.kind)];
   }
+  // Cheap keys first: the same number of map features of each kind (the test below needs a
+  // one-to-one match of kinds).
   if (count_a != count_b) return false;
   Eigen::Vector3d dpose = fa.mean().head<3>() - fb.mean().head<3>();
   dpose(2) = WrapAngle(dpose(2));
   if (Mahalanobis(Small(fa.pose_covariance()))(SmallVector(dpose)) > o.merge_pose_chi2) {
     return false;
-  }
-  std::vector<FeatureView> va, vb;
-  for (const StateBlock& s : fa.blocks()) {
-    if (IsMapFeature(s)) va.push_back({s.kind, s.offset, s.dim, s.anchor});
-  }
-  for (const StateBlock& s : fb.blocks()) {
-    if (IsMapFeature(s)) vb.push_back({s.kind, s.offset, s.dim, s.anchor});
   }
   std::vector<bool> used(vb.size(), false);
   const Eigen::VectorXd& mean_a = fa.mean();
