@@ -7,10 +7,11 @@
 // controller: default wall-follow (irslam run's default: vacuum); budget: the scenario
 // estimator's replay checkpoints (default ScenarioEstimator's, 0: every replay from the root).
 // A bad argument: the usage on stderr, exit status 2.
-#include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <ctime>
 #include <exception>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -19,6 +20,7 @@
 
 #include "apps/commands.h"
 #include "apps/run_loop.h"
+#include "apps/value_checks.h"
 #include "slam/scenario/scenario_estimator.h"
 #include "worlds/world_loader.h"
 
@@ -52,15 +54,6 @@ class Keep final : public irslam::slam::Estimator {
   std::shared_ptr<irslam::slam::scenario::ScenarioEstimator> e_;
 };
 
-// The whole of `text` as a non-negative integer, else nullopt.
-template <typename T>
-std::optional<T> ParseCount(std::string_view text) {
-  T value{};
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc{} || end != text.data() + text.size() || value < T{0}) return std::nullopt;
-  return value;
-}
-
 int Usage(const char* program, const std::string& problem) {
   if (!problem.empty()) std::fprintf(stderr, "%s: %s\n", program, problem.c_str());
   std::fprintf(stderr,
@@ -75,14 +68,17 @@ int Usage(const char* program, const std::string& problem) {
 int main(int argc, char** argv) {
   if (argc < 3 || argc > 7) return Usage(argv[0], "");
   const std::string world_name = argv[1];
-  const std::optional<int> repeat = argc > 3 ? ParseCount<int>(argv[3]) : std::optional<int>(1);
-  if (!repeat || *repeat < 1) return Usage(argv[0], "repeat must be an integer >= 1");
+  const std::optional<std::uint64_t> repeat =
+      argc > 3 ? irslam::app::ParseDecimalUnsigned(argv[3]) : std::optional<std::uint64_t>(1);
+  if (!repeat || *repeat < 1 || *repeat > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) {
+    return Usage(argv[0], "repeat must be an integer >= 1");
+  }
   if (argc > 4 && std::string_view(argv[4]) != "dense" && std::string_view(argv[4]) != "compressed") {
     return Usage(argv[0], "expected dense or compressed, got " + std::string(argv[4]));
   }
-  const std::optional<std::size_t> budget =
-      argc > 6 ? ParseCount<std::size_t>(argv[6])
-               : std::optional<std::size_t>(
+  const std::optional<std::uint64_t> budget =
+      argc > 6 ? irslam::app::ParseDecimalUnsigned(argv[6])
+               : std::optional<std::uint64_t>(
                      irslam::slam::scenario::ScenarioEstimator::kDefaultCheckpointBudgetBytes);
   if (!budget) return Usage(argv[0], "the checkpoint budget must be a byte count");
   irslam::app::RunConfig config;
@@ -107,7 +103,7 @@ int main(int argc, char** argv) {
       return std::unique_ptr<irslam::slam::Estimator>(std::make_unique<Keep>(scenario));
     };
   }
-  for (int r = 0; r < *repeat; ++r) {
+  for (std::uint64_t r = 0; r < *repeat; ++r) {
     const double t0 = ThreadCpuSeconds();
     irslam::app::RunResult result;
     try {
