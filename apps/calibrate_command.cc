@@ -24,7 +24,7 @@ int CalibrateOdometryCommand(const CalibrateOptions& o) {
           config.wheel_radius_tolerance_rel = o.wheel_tolerance;
           CheckRunnable(world, config);
           // Streamed: each step's 32 bytes of counts and errors, never the steps themselves.
-          OdometryIntervals intervals(world.robot, o.skip_contact);
+          OdometryIntervals intervals(world.robot, o.skip_contact, o.wheel_base_scale);
           Run(world, config, [&](const StepView& view) { intervals.Add(view.step); }, {}, {},
               StepStorage::kStream);
           const auto w = intervals.WindowErrors(o.window_s, o.remove_wheel_bias);
@@ -36,10 +36,13 @@ int CalibrateOdometryCommand(const CalibrateOptions& o) {
     }
   }
   const OdometryCalibration cal = FitOdometryNoise(windows, o.fit_turn);
+  // Relative to the world's wheel base, whatever wheel base the true counts were recovered with.
+  const double wheel_base_scale = o.wheel_base_scale * FitWheelBaseScale(windows);
   std::printf("{\n  \"a_u\": %.4f,\n  \"b_u\": %.4f,\n  \"c_u\": %.4f,\n  \"correlation\": %.3f,\n  \"windows\": %d,\n  \"window_s\": %.3f,\n"
               "  \"mean_log_likelihood\": %.4f,\n  \"mean_normalised_error\": %.4f",
               cal.noise.a_u, cal.noise.b_u, cal.noise.c_u, cal.noise.correlation, cal.windows, o.window_s, cal.mean_log_likelihood,
               cal.mean_normalised_error);
+  std::printf(",\n  \"wheel_base_scale\": %.5f", wheel_base_scale);
   if (!o.skip_contact) {
     // The contact slip model's σ_s and ρ (slam/contact_slip.h) from the bump episodes.
     const ContactSlipFit slip = FitContactSlip(episodes);

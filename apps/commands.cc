@@ -221,6 +221,10 @@ void RegisterCommands(CLI::App& cli, CommandSet& c) {
                 "Leave out intervals with the bumper pressed (the estimator's contact slip model covers them)");
   cal->add_flag("--fit-turn", c.calibrate.fit_turn,
                 "Also fit a per-turn term: sigma_u = a_u*|u| + c_u*|u_R - u_L|/2 + b_u");
+  cal->add_option("--wheel-base-scale", c.calibrate.wheel_base_scale,
+                  "Recover the true counts with the world's wheel base times this (the estimator's "
+                  "estimator.wheel_base_scale); the fitted effective one is printed either way")
+      ->check(NumberIn({0.9, 1.1, "wheel base scale"}))->capture_default_str();
   cal->callback([&c] { c.chosen = [&c] { return CalibrateOdometryCommand(c.calibrate); }; });
 
   CLI::App* cov = cli.add_subcommand("coverage",

@@ -128,8 +128,11 @@ struct CalibrateOptions {
   double wheel_tolerance{0.001};
   bool remove_wheel_bias{false};  // fit the white part only (for --estimate-wheels)
   std::vector<std::string> controllers{"wall-follow"};  // the driving the noise is fitted to, each
-  bool fit_turn{false};
-  bool skip_contact{false};  // leave out intervals with the bumper pressed (contact slip models them)  // fit the per-turn term c_u as well (σ_u = a_u|u| + c_u t + b_u)
+  bool fit_turn{false};      // fit the per-turn term c_u as well (σ_u = a_u|u| + c_u t + b_u)
+  bool skip_contact{false};  // leave out intervals with the bumper pressed (contact slip models them)
+  // The true counts are recovered with the world's wheel base times this (the estimator's
+  // estimator.wheel_base_scale): the noise fitted is then what is left beside that wheel base.
+  double wheel_base_scale{1.0};
 };
 
 int RunCommand(const RunOptions& options);

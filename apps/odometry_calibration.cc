@@ -10,10 +10,13 @@
 
 namespace irslam::app {
 
-OdometryIntervals::OdometryIntervals(const worlds::RobotDef& robot, bool skip_contact)
+OdometryIntervals::OdometryIntervals(const worlds::RobotDef& robot, bool skip_contact,
+                                     double wheel_base_scale)
     : robot_(robot),
       counts_per_m_(robot.encoder_counts_per_rev / (2.0 * kPi * robot.wheel_radius_m)),
-      skip_contact_(skip_contact) {}
+      skip_contact_(skip_contact) {
+  robot_.wheel_base_m *= wheel_base_scale;
+}
 
 void OdometryIntervals::Add(const StepRecord& s) {
   if (!started_ || (skip_contact_ && s.bumper)) {
@@ -98,6 +101,7 @@ void AddInterval(CalibrationWindowError& left, CalibrationWindowError& right, do
     const double u = w == 0 ? ul : ur;
     x.error_counts += w == 0 ? e_left : e_right;
     x.sum_abs_u += u;
+    x.sum_u += w == 0 ? u_left : u_right;
     x.sum_u2 += u * u;
     x.sum_turn += turn;
     x.sum_turn2 += turn * turn;
@@ -152,6 +156,25 @@ std::vector<CalibrationWindowError> OdometryIntervals::WindowErrors(double windo
     }
   }
   return out;
+}
+
+double FitWheelBaseScale(const std::vector<CalibrationWindowError>& windows, double min_turn_counts) {
+  std::vector<std::pair<double, double>> ratios;  // (E / D, D²)
+  double total = 0.0;
+  for (std::size_t i = 0; i + 1 < windows.size(); i += 2) {
+    const double d = windows[i + 1].sum_u - windows[i].sum_u;
+    if (!(std::abs(d) >= min_turn_counts)) continue;
+    ratios.emplace_back((windows[i + 1].error_counts - windows[i].error_counts) / d, d * d);
+    total += d * d;
+  }
+  if (ratios.empty()) return 1.0;
+  std::sort(ratios.begin(), ratios.end());
+  double cumulative = 0.0;
+  for (const auto& [ratio, weight] : ratios) {
+    cumulative += weight;
+    if (cumulative >= 0.5 * total) return 1.0 / (1.0 - ratio);
+  }
+  return 1.0 / (1.0 - ratios.back().first);
 }
 
 namespace {

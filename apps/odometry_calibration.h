@@ -27,6 +27,7 @@ namespace irslam::app {
 struct CalibrationWindowError {
   double error_counts{0.0};    // Σ (u_measured − u_true) over the window, one wheel
   double sum_abs_u{0.0};       // Σ |u_i|
+  double sum_u{0.0};           // Σ u_i, signed (FitWheelBaseScale)
   double sum_u2{0.0};          // Σ u_i²
   int intervals{0};
   // The turning part of each interval, t_i = |u_R − u_L| / 2 (a pivot in place: t = |u|),
@@ -66,7 +67,10 @@ struct ContactEpisodeError {
 // white noise's.
 class OdometryIntervals {
  public:
-  explicit OdometryIntervals(const worlds::RobotDef& robot, bool skip_contact = false);
+  // The true counts u_true are recovered with the wheel base robot.wheel_base_m·wheel_base_scale
+  // (1: the nominal one; FitWheelBaseScale measures the effective one).
+  explicit OdometryIntervals(const worlds::RobotDef& robot, bool skip_contact = false,
+                             double wheel_base_scale = 1.0);
   void Add(const StepRecord& s);
   // The per-wheel window errors, as OdometryWindowErrors below.
   std::vector<CalibrationWindowError> WindowErrors(double window_s, bool remove_wheel_bias) const;
@@ -102,6 +106,18 @@ ContactSlipFit FitContactSlip(const std::vector<ContactEpisodeError>& episodes, 
 std::vector<CalibrationWindowError> OdometryWindowErrors(const worlds::RobotDef& robot,
                                                          const RunResult& run, double window_s,
                                                          bool remove_wheel_bias = false);
+
+// The effective wheel base over the one the windows' true counts were recovered with: a robot
+// whose body turns by s·Δθ_counted (the caster's scrub holds the turn back, s < 1) has the
+// effective wheel base b/s. Each (left, right) pair with D = Σu_R − Σu_L and E = e_R − e_L
+// gives E / D = 1 − s + noise (its count quantisation, a few counts over D); the fit is their
+// median weighted by D² (least squares' weights, but a wet floor's few sliding windows cannot
+// pull it), over the pairs turning by at least `min_turn_counts`. With the radius errors in the
+// windows each run's (ε_L + ε_R)/2 is in s too, and a controller that turns mostly one way
+// also mixes in (ε_L − ε_R): calibrate with ideal wheels (--wheel-tolerance 0). Returns 1/s;
+// 1 without turning windows.
+double FitWheelBaseScale(const std::vector<CalibrationWindowError>& windows,
+                         double min_turn_counts = 200.0);
 
 // The model's variance of a window's summed error under σ_u = a|u| + c t + b:
 //   Σ (a|u_i| + c t_i + b)² = a² Σu² + c² Σt² + n b² + 2ac Σ|u|t + 2ab Σ|u| + 2bc Σt.

@@ -2,9 +2,12 @@
 // re-deriving it from a short seeded simulation lands near the constants the estimators use.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "apps/odometry_calibration.h"
+#include "core/angle.h"
 #include "slam/motion_model.h"
 #include "core/random.h"
 #include "worlds/world_loader.h"
@@ -33,6 +36,102 @@ TEST(OdometryCalibrationTest, FitRecoversKnownNoiseFromSyntheticWindows) {
   EXPECT_NEAR(cal.noise.a_u, 0.02, 0.004);
   EXPECT_NEAR(cal.noise.b_u, 0.1, 0.03);
   EXPECT_NEAR(cal.mean_normalised_error, 1.0, 0.05);
+}
+
+// Steps of a robot whose body turns by Δθ = (Θ_R − Θ_L)/b_true with b_true = 1.0007·b while
+// its wheels report floors of their angles in counts: 60 s each of a left arc, a pivot, a
+// right arc and a straight run, twice, at the encoder rate.
+std::vector<StepRecord> WideTrackSteps(const worlds::RobotDef& robot, double true_base_m) {
+  const double counts_per_m = robot.encoder_counts_per_rev / (2.0 * kPi * robot.wheel_radius_m);
+  const double dt = 1.0 / robot.encoder_rate_hz;
+  std::vector<StepRecord> steps;
+  Pose2 pose{1.0, 2.0, 0.3};
+  double angle_left = 0.0, angle_right = 0.0;  // wheel angles in counts
+  long counted_left = 0, counted_right = 0;
+  for (int i = 0; i <= 48000; ++i) {
+    if (i > 0) {
+      const int phase = ((i - 1) / 6000) % 4;  // arc left, pivot, arc right, straight
+      const double v_left = phase == 0 ? 0.10 : phase == 1 ? -0.12 : phase == 2 ? 0.20 : 0.18;
+      const double v_right = phase == 0 ? 0.20 : phase == 1 ? 0.12 : phase == 2 ? 0.10 : 0.18;
+      const double ds = 0.5 * (v_left + v_right) * dt;
+      const double dtheta = (v_right - v_left) * dt / true_base_m;
+      pose.x += ds * std::cos(pose.theta_rad + 0.5 * dtheta);
+      pose.y += ds * std::sin(pose.theta_rad + 0.5 * dtheta);
+      pose.theta_rad += dtheta;
+      angle_left += v_left * dt * counts_per_m;
+      angle_right += v_right * dt * counts_per_m;
+    }
+    StepRecord s;
+    s.time_s = i * dt;
+    s.truth = pose;
+    const long floor_left = static_cast<long>(std::floor(angle_left));
+    const long floor_right = static_cast<long>(std::floor(angle_right));
+    s.ticks_left = static_cast<std::int32_t>(floor_left - counted_left);
+    s.ticks_right = static_cast<std::int32_t>(floor_right - counted_right);
+    counted_left = floor_left;
+    counted_right = floor_right;
+    steps.push_back(s);
+  }
+  return steps;
+}
+
+TEST(OdometryCalibrationTest, WheelBaseFitFindsTheTrackTheBodyTurnsWith) {
+  // The body turns as if its wheels were 1.0007 b apart: recovered with the nominal b the fit
+  // must print 1.0007 (only the windows' count quantisation, a few counts against thousands,
+  // is between them); recovered with that wheel base it must find nothing left (1) and the
+  // windows' turning error must be gone.
+  const worlds::RobotDef robot;
+  const double scale = 1.0007;
+  const std::vector<StepRecord> steps = WideTrackSteps(robot, scale * robot.wheel_base_m);
+  auto windows = [&](double assumed) {
+    OdometryIntervals intervals(robot, false, assumed);
+    for (const StepRecord& s : steps) intervals.Add(s);
+    return intervals.WindowErrors(60.0, false);  // one motion per window
+  };
+  const auto nominal = windows(1.0);
+  const auto matched = windows(scale);
+  ASSERT_EQ(nominal.size(), 16u);
+  // Each wheel's window error holds its quantisation, less than a count, so a pair's
+  // E = e_R − e_L is off by less than 2 and its ratio E / D by less than 2 / |D|: the fit, one
+  // of the turning pairs' ratios, is off by less than the largest of those.
+  double bound = 0.0;
+  for (std::size_t i = 0; i + 1 < nominal.size(); i += 2) {
+    const double d = nominal[i + 1].sum_u - nominal[i].sum_u;
+    if (std::abs(d) >= 200.0) bound = std::max(bound, 2.0 / std::abs(d));
+  }
+  ASSERT_LT(bound, 2e-4);  // the fit can tell 1.0007 from 1
+  EXPECT_NEAR(FitWheelBaseScale(nominal), scale, bound);
+  EXPECT_NEAR(FitWheelBaseScale(matched), 1.0, bound);
+  double worst_nominal = 0.0, worst_matched = 0.0;
+  for (std::size_t i = 0; i < nominal.size(); ++i) {
+    worst_nominal = std::max(worst_nominal, std::abs(nominal[i].error_counts));
+    worst_matched = std::max(worst_matched, std::abs(matched[i].error_counts));
+  }
+  // A pivot window turns each wheel by ~16 000 counts: 0.07 % of that is ~11 counts of error
+  // per wheel from the track alone; what is left is the quantisation (< 1).
+  EXPECT_GT(worst_nominal, worst_matched);
+  EXPECT_LT(worst_matched, 1.0 + 1e-6);
+}
+
+TEST(OdometryCalibrationTest, WheelBaseFitIsTheTurningPairsWeightedMedian) {
+  // Four (left, right) pairs, D = Σu_R − Σu_L and E = e_R − e_L:
+  //   D = 1000, E = 0.5 (ratio 5e-4, weight 1e6); D = −2000, E = −1.2 (6e-4, 4e6);
+  //   D = 1500, E = 15 (0.01, a sliding window, 2.25e6); D = 100, E = 5 (turns too little: out).
+  // Sorted by ratio the weights are 1e6, 4e6, 2.25e6 of 7.25e6: half is reached at 6e-4, so
+  // s = 1 − 6e-4 and the fit returns 1 / s (least squares over the three: 1 − s = 0.0035).
+  std::vector<CalibrationWindowError> w(8);
+  auto pair = [&](int i, double d, double e) {
+    w[2 * i].sum_u = 40.0;
+    w[2 * i + 1].sum_u = 40.0 + d;
+    w[2 * i].error_counts = -0.25 * e;
+    w[2 * i + 1].error_counts = 0.75 * e;
+  };
+  pair(0, 1000.0, 0.5);
+  pair(1, -2000.0, -1.2);
+  pair(2, 1500.0, 15.0);
+  pair(3, 100.0, 5.0);
+  EXPECT_NEAR(FitWheelBaseScale(w), 1.0 / (1.0 - 6e-4), 1e-12);
+  EXPECT_EQ(FitWheelBaseScale({}), 1.0);
 }
 
 TEST(OdometryCalibrationTest, ShippedConstantsDescribeTheSimulatorsError) {
