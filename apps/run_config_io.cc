@@ -159,6 +159,8 @@ const std::vector<Field>& Schema() {
                        [](RunConfig& c) -> double& { return c.contact_impact_along_sigma_m; }, 0.0, 0.5,
                        "travel sigma of a contact's impact (m)"));
     f.push_back(Flag("estimator.model_quantisation", [](RunConfig& c) -> bool& { return c.model_quantisation; }));
+    f.push_back(Number("estimator.wheel_base_scale", [](RunConfig& c) -> double& { return c.wheel_base_scale; },
+                       0.9, 1.1, "the estimator's wheel base over the world's"));
     // The odometry noise: "calibrated" (this build's constants for the mode, shown) or given.
     f.push_back({"estimator.odometry_noise",
                  [](const RunConfig& c) {

@@ -67,7 +67,7 @@ slam::EstimatorDef MakeEstimatorDef(const worlds::World& world, const RunConfig&
   def.jacobians = config.estimator == EstimatorKind::kEkf ? slam::JacobianMode::kStandard
                                                           : slam::JacobianMode::kFej;
   def.robot.wheel_radius_m = world.robot.wheel_radius_m;
-  def.robot.wheel_base_m = world.robot.wheel_base_m;
+  def.robot.wheel_base_m = world.robot.wheel_base_m * config.wheel_base_scale;
   def.robot.counts_per_rev = world.robot.encoder_counts_per_rev;
   for (const worlds::IrSensorDef& s : world.robot.sensors) {
     slam::SensorModel m;

@@ -44,6 +44,17 @@ inline constexpr slam::OdometryNoise kCalibratedOdometryNoise{0.0299, 0.0066};
 // a_u 0.0065, b_u 0.0009, c_u 0.150, ρ 0.531) is more consistent in mc but less accurate in the
 // apartments, so it is an option (config key estimator.odometry_noise), not this default.
 inline constexpr slam::OdometryNoise kCalibratedWhiteOdometryNoise{0.0212, 0.0008, 0.0, 0.0, 0.573};
+// The effective wheel base over the nominal one, the estimator's default (and so its dead
+// reckoning's): the body turns 0.057 % less than the counts say at the nominal wheel base
+// (the caster's rolling resistance holds every turn back), measured with ideal wheels by
+//   irslam calibrate-odometry worlds/rectangle.json worlds/l_room.json worlds/furniture_room.json
+//       worlds/two_rooms.json worlds/wet_patch.json --runs 3 --duration 300 --skip-contact
+//       --wheel-tolerance 0 --controllers wall-follow,vacuum --speeds 0.2
+// (1.00057 on seeds 1–3 and on 50–52; every world and controller alone 1.0005–1.0010; the
+// apartments of the calibration above 1.00056). README "Odometry realism and noise calibration".
+// The noise constants above were fitted with the nominal wheel base; with this one the same
+// commands give a_u, b_u within 0.0004 of them.
+inline constexpr double kCalibratedWheelBaseScale = 1.00057;
 
 // Which estimator runs beside dead reckoning, and how it associates beams with features.
 enum class EstimatorKind { kNone, kEkf, kFej };  // "none" | "ekf" | "fej"
@@ -105,6 +116,9 @@ struct RunConfig {
   // the pose lags by up to a count from the first interval on, while the known start pose
   // starts the covariance at zero.
   bool model_quantisation{false};
+  // The estimator's wheel base as a multiple of the world's (slam::RobotModel::wheel_base_m):
+  // the effective track the body turns with (kCalibratedWheelBaseScale). 1: the nominal.
+  double wheel_base_scale{kCalibratedWheelBaseScale};
   engine::ControllerDef controller{};
   EstimatorKind estimator{EstimatorKind::kNone};
   AssociationKind association{AssociationKind::kOracle};

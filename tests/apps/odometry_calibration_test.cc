@@ -134,6 +134,68 @@ TEST(OdometryCalibrationTest, WheelBaseFitIsTheTurningPairsWeightedMedian) {
   EXPECT_EQ(FitWheelBaseScale({}), 1.0);
 }
 
+// Dead reckoning's heading error per radian turned, from the truth: the slope through the
+// origin of each 5 s window's change of (θ_dr − θ_true) against its turn, over the windows
+// without contact (a bump turns the body by what no wheel base describes).
+double HeadingErrorPerRadianTurned(const RunResult& run) {
+  double et = 0.0, tt = 0.0;
+  const std::size_t per_window = 500;
+  for (std::size_t start = 1; start + per_window < run.steps.size(); start += per_window) {
+    double error = 0.0, turn = 0.0;
+    bool contact = false;
+    for (std::size_t i = start; i < start + per_window; ++i) {
+      const StepRecord& a = run.steps[i - 1];
+      const StepRecord& b = run.steps[i];
+      const double dr = WrapAngle(b.dead_reckoning.theta_rad - a.dead_reckoning.theta_rad);
+      error += dr - WrapAngle(b.truth.theta_rad - a.truth.theta_rad);
+      turn += dr;
+      contact = contact || b.bumper;
+    }
+    if (contact) continue;
+    et += error * turn;
+    tt += turn * turn;
+  }
+  return tt > 0.0 ? et / tt : 0.0;
+}
+
+TEST(OdometryCalibrationTest, CalibratedWheelBaseTakesTheTurningBiasOutOfDeadReckoning) {
+  // Ideal wheels, so that only the wheel base can turn dead reckoning's heading in
+  // proportion to the turn: with SPEC's b the counts turn the body about 0.06 % more than the
+  // truth does; the calibrated wheel base (fitted on other seeds, README "The effective wheel
+  // base") must take that out — on average over worlds (one of them not in the calibration)
+  // and both controllers, and at least halve it in each, where the world's own effective
+  // wheel base differs by up to ±0.02 % (1.0005–1.0010).
+  double nominal_mean = 0.0, calibrated_mean = 0.0;
+  int cases = 0;
+  for (const char* name : {"l_room.json", "two_rooms.json", "apartments/r2v_07285a69_1k.json"}) {
+    const worlds::World world = worlds::LoadWorld(std::string(IRSLAM_SOURCE_DIR) + "/worlds/" + name);
+    for (const char* controller : {"vacuum", "wall-follow"}) {
+      double nominal = 0.0, calibrated = 0.0;
+      for (std::uint64_t seed = 200; seed < 203; ++seed) {
+        RunConfig config;
+        config.seed = seed;
+        config.duration_s = 120.0;
+        config.controller.kind = controller;
+        config.wheel_radius_tolerance_rel = 0.0;
+        config.wheel_base_scale = 1.0;
+        nominal += HeadingErrorPerRadianTurned(app::Run(world, config)) / 3.0;
+        config.wheel_base_scale = kCalibratedWheelBaseScale;
+        calibrated += HeadingErrorPerRadianTurned(app::Run(world, config)) / 3.0;
+      }
+      SCOPED_TRACE(std::string(name) + ", " + controller);
+      EXPECT_GT(nominal, 3.5e-4);
+      EXPECT_LT(std::abs(calibrated), 0.5 * nominal);
+      nominal_mean += nominal;
+      calibrated_mean += calibrated;
+      ++cases;
+    }
+  }
+  nominal_mean /= cases;
+  calibrated_mean /= cases;
+  EXPECT_GT(nominal_mean, 4e-4);
+  EXPECT_LT(std::abs(calibrated_mean), 1e-4);
+}
+
 TEST(OdometryCalibrationTest, ShippedConstantsDescribeTheSimulatorsError) {
   // The same procedure as `irslam calibrate-odometry` on other seeds: the normalised window
   // error e²/v at the shipped constants must be near 1 (the χ²₁ mean), i.e. the constants
