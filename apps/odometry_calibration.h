@@ -108,14 +108,14 @@ std::vector<CalibrationWindowError> OdometryWindowErrors(const worlds::RobotDef&
                                                          bool remove_wheel_bias = false);
 
 // The effective wheel base over the one the windows' true counts were recovered with: a robot
-// whose body turns by s·Δθ_counted (the caster's scrub holds the turn back, s < 1) has the
-// effective wheel base b/s. Each (left, right) pair with D = Σu_R − Σu_L and E = e_R − e_L
-// gives E / D = 1 − s + noise (its count quantisation, a few counts over D); the fit is their
-// median weighted by D² (least squares' weights, but a wet floor's few sliding windows cannot
-// pull it), over the pairs turning by at least `min_turn_counts`. With the radius errors in the
-// windows each run's (ε_L + ε_R)/2 is in s too, and a controller that turns mostly one way
-// also mixes in (ε_L − ε_R): calibrate with ideal wheels (--wheel-tolerance 0). Returns 1/s;
-// 1 without turning windows.
+// whose body turns by s·Δθ_counted (the caster's rolling resistance holds the turn back,
+// s < 1) has the effective wheel base b/s. Each (left, right) pair with D = Σu_R − Σu_L and
+// E = e_R − e_L gives E / D = 1 − s + noise (its count quantisation, a few counts over D); the
+// fit is their median weighted by D² (least squares' weights, but a wet floor's few sliding
+// windows cannot pull it), over the pairs turning by at least `min_turn_counts`. With the
+// radius errors in the windows each run's (ε_L + ε_R)/2 is in s too, and a controller that
+// turns mostly one way also mixes in (ε_L − ε_R): calibrate with ideal wheels
+// (--wheel-tolerance 0). Returns 1/s; 1 without turning windows.
 double FitWheelBaseScale(const std::vector<CalibrationWindowError>& windows,
                          double min_turn_counts = 200.0);
 
