@@ -224,7 +224,7 @@ void RegisterCommands(CLI::App& cli, CommandSet& c) {
   cal->add_option("--wheel-base-scale", c.calibrate.wheel_base_scale,
                   "Recover the true counts with the world's wheel base times this (the estimator's "
                   "estimator.wheel_base_scale); the fitted effective one is printed either way")
-      ->check(NumberIn({0.9, 1.1, "wheel base scale"}))->capture_default_str();
+      ->check(NumberIn(kWheelBaseScaleBounds))->capture_default_str();
   cal->callback([&c] { c.chosen = [&c] { return CalibrateOdometryCommand(c.calibrate); }; });
 
   CLI::App* cov = cli.add_subcommand("coverage",

@@ -11,6 +11,7 @@
 #include "apps/file_hash.h"
 #include "apps/output_guard.h"
 #include "apps/script_json.h"
+#include "apps/value_checks.h"
 #include "apps/version.h"
 #include "core/angle.h"
 #include "core/bounded_read.h"
@@ -160,7 +161,7 @@ const std::vector<Field>& Schema() {
                        "travel sigma of a contact's impact (m)"));
     f.push_back(Flag("estimator.model_quantisation", [](RunConfig& c) -> bool& { return c.model_quantisation; }));
     f.push_back(Number("estimator.wheel_base_scale", [](RunConfig& c) -> double& { return c.wheel_base_scale; },
-                       0.9, 1.1, "the estimator's wheel base over the world's"));
+                       kWheelBaseScaleBounds.lo, kWheelBaseScaleBounds.hi, kWheelBaseScaleBounds.what));
     // The odometry noise: "calibrated" (this build's constants for the mode, shown) or given.
     f.push_back({"estimator.odometry_noise",
                  [](const RunConfig& c) {

@@ -45,6 +45,8 @@ inline constexpr Bounds kEdgeDistanceBounds{0.1, 0.6, "edge-cleaning distance in
 inline constexpr Bounds kSpeedBounds{0.02, 0.3, "cruise speed in m/s"};
 // Relative σ of each wheel's true radius: up to 5 % (a worn or mismatched tyre).
 inline constexpr Bounds kWheelToleranceBounds{0.0, 0.05, "relative wheel radius sigma"};
+// The estimator's wheel base over the world's (the calibrated one is 1.00057): ±10 %.
+inline constexpr Bounds kWheelBaseScaleBounds{0.9, 1.1, "wheel base over the world's"};
 // While the bumper is pressed: σ of one scale error per contact episode, up to 10× the counts.
 inline constexpr Bounds kContactSlipBounds{0.0, 10.0, "relative sigma of the counts while the bumper is pressed"};
 // Correlation of the two wheels' contact slip: 0 independent, 1 both slip together.
