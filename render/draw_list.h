@@ -23,6 +23,11 @@ struct Vertex {
   Rgba color;
 };
 
+// The renderer's dirty-region grid: it redraws a frame only in the kDirtyTilePx × kDirtyTilePx
+// pixel tiles whose triangles changed. Painters cut large, slowly changing layers on it (the
+// coverage floor), so a change stays in its own tiles.
+inline constexpr int kDirtyTilePx = 16;
+
 // An axis-aligned clip rectangle in whole pixels (x0, y0 inclusive; x1, y1 exclusive).
 struct ClipRect {
   int x0{0}, y0{0}, x1{0}, y1{0};

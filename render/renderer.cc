@@ -30,6 +30,9 @@ namespace {
 using PfnDrawArrays = void(APIENTRYP)(GLenum mode, GLint first, GLsizei count);
 using PfnGenTextures = void(APIENTRYP)(GLsizei n, GLuint* textures);
 using PfnDeleteTextures = void(APIENTRYP)(GLsizei n, const GLuint* textures);
+using PfnTexSubImage2D = void(APIENTRYP)(GLenum target, GLint level, GLint xoffset, GLint yoffset,
+                                         GLsizei width, GLsizei height, GLenum format, GLenum type,
+                                         const void* pixels);
 using PfnBindTexture = void(APIENTRYP)(GLenum target, GLuint texture);
 
 // The OpenGL functions the renderer uses, resolved through OSMesaGetProcAddress (a core
@@ -82,8 +85,10 @@ using PfnBindTexture = void(APIENTRYP)(GLenum target, GLuint texture);
   X(PFNGLUNIFORM1IPROC, Uniform1i)                                          \
   X(PfnGenTextures, GenTextures)                                             \
   X(PfnDeleteTextures, DeleteTextures)                                      \
+  X(PfnTexSubImage2D, TexSubImage2D)                                        \
   X(PfnBindTexture, BindTexture)                                             \
   X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                                  \
+  X(PFNGLTEXSTORAGE2DPROC, TexStorage2D)                                    \
   X(PFNGLTEXSTORAGE2DMULTISAMPLEPROC, TexStorage2DMultisample)              \
   X(PFNGLFRAMEBUFFERTEXTURE2DPROC, FramebufferTexture2D)                    \
   X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                              \
@@ -132,6 +137,19 @@ out vec4 frag_color;
 void main() { frag_color = v_color; }
 )";
 
+// The same, drawing only in the marked tiles of this frame: one texel per %d px tile, zero
+// where the tile is left as it is. A tile is whole pixels, so discarding the pixel is
+// discarding exactly the tile's samples; the colour written elsewhere is the plain shader's.
+constexpr const char* kMaskedFragmentShader = R"(#version 450 core
+in vec4 v_color;
+uniform sampler2D tile_mask;
+out vec4 frag_color;
+void main() {
+  if (texelFetch(tile_mask, ivec2(gl_FragCoord.xy) / %d, 0).r == 0.0) discard;
+  frag_color = v_color;
+}
+)";
+
 // The multisample resolve, as Mesa's blitter does it for glBlitFramebuffer (u_simple_shaders.c,
 // util_make_fs_msaa_resolve): the samples fetched in order, summed in float from zero and
 // scaled by 1/N, stored without blending. One draw call resolves any set of rectangles,
@@ -163,9 +181,12 @@ struct Renderer::Impl {
     std::size_t capacity_bytes = 0;
   };
   VertexStream lists, rects;
-  GLint frame_mark = 0;  // stencil mark of the last masked frame (MarkRects)
   GLuint program = 0;
   GLint size_uniform = -1;
+  GLuint masked_program = 0;  // `program` drawing only in the tiles of tile_mask_texture
+  GLint masked_size_uniform = -1;
+  GLuint tile_mask_texture = 0;  // one R8 texel per tile, on texture unit 1
+  std::vector<std::uint8_t> tile_mask_texels;  // scratch
   GLuint resolve_program = 0;  // msaa_color (a multisample texture) → resolve_fbo
   GLint resolve_size_uniform = -1;
   bool stencil_clean = false;  // all stencil samples are zero
@@ -322,6 +343,18 @@ struct Renderer::Impl {
 
     program = Link(kVertexShader, kFragmentShader);
     size_uniform = gl.GetUniformLocation(program, "size_px");
+    char masked_source[1024];
+    std::snprintf(masked_source, sizeof masked_source, kMaskedFragmentShader, kTile);
+    masked_program = Link(kVertexShader, masked_source);
+    masked_size_uniform = gl.GetUniformLocation(masked_program, "size_px");
+    gl.UseProgram(masked_program);
+    gl.Uniform1i(gl.GetUniformLocation(masked_program, "tile_mask"), 1);
+    gl.Uniform2f(masked_size_uniform, static_cast<float>(w), static_cast<float>(h));
+    gl.GenTextures(1, &tile_mask_texture);
+    gl.ActiveTexture(GL_TEXTURE1);
+    gl.BindTexture(GL_TEXTURE_2D, tile_mask_texture);
+    gl.TexStorage2D(GL_TEXTURE_2D, 1, GL_R8, tiles_x(), tiles_y());
+    gl.ActiveTexture(GL_TEXTURE0);
     char resolve_source[1024];
     std::snprintf(resolve_source, sizeof resolve_source, kResolveShader, options.msaa_samples,
                   options.msaa_samples);
@@ -355,6 +388,8 @@ struct Renderer::Impl {
       }
       gl.DeleteProgram(program);
       gl.DeleteProgram(resolve_program);
+      gl.DeleteProgram(masked_program);
+      gl.DeleteTextures(1, &tile_mask_texture);
       gl.DeleteFramebuffers(1, &msaa_fbo);
       gl.DeleteFramebuffers(1, &resolve_fbo);
       for (CachedBackground& b : backgrounds) {
@@ -384,14 +419,14 @@ struct Renderer::Impl {
   }
 
   // Draws a list into the bound framebuffer; leaves the scissor and stencil tests off.
-  // `masked`: only where the stencil holds this frame's mark (MarkTiles).
+  // `masked`: only in the tiles of the last UploadTileMask.
   void Submit(const DrawList& list, bool masked = false) {
     Submit(list.vertices(), list.batches(), masked);
   }
   void Submit(const std::vector<Vertex>& v, const std::vector<DrawBatch>& batches, bool masked) {
     if (v.empty()) return;
     Upload(&lists, v.data(), v.size());
-    const GLint mark = frame_mark << 1;
+    if (masked) gl.UseProgram(masked_program);
     bool scissor = false;
     for (const DrawBatch& b : batches) {
       if (b.clipped != scissor) {
@@ -401,40 +436,26 @@ struct Renderer::Impl {
       // Pixel rows map to GL window rows one to one (row 0 at the bottom, see the shader).
       if (b.clipped) gl.Scissor(b.clip.x0, b.clip.y0, b.clip.x1 - b.clip.x0, b.clip.y1 - b.clip.y0);
       if (b.kind == DrawBatch::Kind::kTriangles) {
-        if (masked) {
-          gl.Enable(GL_STENCIL_TEST);
-          gl.StencilMask(0x00);
-          gl.StencilFunc(GL_EQUAL, mark, kMarkBits);
-          gl.StencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
-        }
         gl.DrawArrays(GL_TRIANGLES, b.first, b.count);
-        if (masked) gl.Disable(GL_STENCIL_TEST);
         continue;
       }
       // Even-odd fill: every fan toggles bit 0 (GL_INVERT); the cover paints where it is
-      // set and clears it again (GL_ZERO) for the next polygon. Masked, both passes also
-      // require the frame's mark; they write bit 0 only.
+      // set and clears it again (GL_ZERO) for the next polygon. Masked, the discarded pixels
+      // write no stencil either, so outside the tiles bit 0 stays zero.
       gl.Enable(GL_STENCIL_TEST);
       gl.StencilMask(0x01);
       gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-      if (masked) {
-        gl.StencilFunc(GL_EQUAL, mark, kMarkBits);
-      } else {
-        gl.StencilFunc(GL_ALWAYS, 0, 0x01);
-      }
+      gl.StencilFunc(GL_ALWAYS, 0, 0x01);
       gl.StencilOp(GL_KEEP, GL_KEEP, GL_INVERT);
       gl.DrawArrays(GL_TRIANGLES, b.first, b.count);
       gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-      if (masked) {
-        gl.StencilFunc(GL_EQUAL, mark | 1, 0xFF);
-      } else {
-        gl.StencilFunc(GL_EQUAL, 1, 0x01);
-      }
+      gl.StencilFunc(GL_EQUAL, 1, 0x01);
       gl.StencilOp(GL_ZERO, GL_ZERO, GL_ZERO);
       gl.DrawArrays(GL_TRIANGLES, b.cover_first, b.cover_count);
       gl.Disable(GL_STENCIL_TEST);
     }
     if (scissor) gl.Disable(GL_SCISSOR_TEST);
+    if (masked) gl.UseProgram(program);
   }
 
   // Two triangles per rectangle covering the marked tiles (everything: null), uploaded to
@@ -535,28 +556,16 @@ struct Renderer::Impl {
     gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
   }
 
-  // Stencil bits 1–7 hold a mark that changes every masked frame (1…127): the rectangles last
-  // uploaded get this frame's, and the masked foreground draws only there. Older marks stay
-  // where they are and do not match; when the marks wrap around they are all cleared.
-  static constexpr GLuint kMarkBits = 0xFE;
-  void MarkRects() {
-    if (++frame_mark > 127) {
-      frame_mark = 1;
-      gl.StencilMask(kMarkBits);
-      gl.ClearStencil(0);
-      gl.Clear(GL_STENCIL_BUFFER_BIT);
-    }
-    const std::size_t mark_vertices = rect_vertices.size();
-    if (mark_vertices == 0) return;
-    gl.BindVertexArray(rects.vao);
-    gl.Enable(GL_STENCIL_TEST);
-    gl.StencilMask(kMarkBits);
-    gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    gl.StencilFunc(GL_ALWAYS, frame_mark << 1, kMarkBits);
-    gl.StencilOp(GL_REPLACE, GL_REPLACE, GL_REPLACE);
-    gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(mark_vertices));
-    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    gl.Disable(GL_STENCIL_TEST);
+  // The tiles the next masked Submit draws in (masked_program's tile_mask).
+  void UploadTileMask(const std::vector<std::uint8_t>& tiles_mask) {
+    tile_mask_texels.resize(tiles_mask.size());
+    for (std::size_t t = 0; t < tiles_mask.size(); ++t) tile_mask_texels[t] = tiles_mask[t] ? 255 : 0;
+    gl.ActiveTexture(GL_TEXTURE1);
+    gl.BindTexture(GL_TEXTURE_2D, tile_mask_texture);
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, tiles_x(), tiles_y(), GL_RED, GL_UNSIGNED_BYTE,
+                     tile_mask_texels.data());
+    gl.ActiveTexture(GL_TEXTURE0);
   }
 
   void Blit(GLuint from, GLuint to, const ClipRect& r) {
@@ -570,7 +579,7 @@ struct Renderer::Impl {
   // Dirty-region bookkeeping on a grid of kTile × kTile pixel tiles. 16 px measured best on
   // late frames of a 10-minute run (bench/video_bench.cc): 8 px tiles change 28 % of the
   // picture instead of 33 % but cost more in per-rectangle calls, 32 px tiles change 42 %.
-  static constexpr int kTile = 16;
+  static constexpr int kTile = kDirtyTilePx;
   int tiles_x() const { return (options.width_px + kTile - 1) / kTile; }
   int tiles_y() const { return (options.height_px + kTile - 1) / kTile; }
 
@@ -675,6 +684,65 @@ struct Renderer::Impl {
     for (const auto& [tile, ref] : tile_pairs) out->refs[fill[tile]++] = ref;
   }
 
+  // Whether the six vertices at v are a Quad's two triangles (a, b, c), (a, c, d) of one
+  // colour whose corners a, b, c, d form an axis-aligned rectangle (DrawList::Rect, the
+  // coverage layer's runs, text glyphs).
+  static bool IsRectPair(const Vertex* v) {
+    auto same = [](const Vertex& p, const Vertex& q) { return std::memcmp(&p, &q, sizeof(Vertex)) == 0; };
+    if (!same(v[0], v[3]) || !same(v[2], v[4])) return false;
+    const Rgba& c = v[0].color;
+    for (int k = 1; k < 6; ++k) {
+      if (std::memcmp(&v[k].color, &c, sizeof(Rgba)) != 0) return false;
+    }
+    const Vertex &a = v[0], &b = v[1], &cc = v[2], &d = v[5];
+    const bool horizontal_first = a.y == b.y && b.x == cc.x && cc.y == d.y && d.x == a.x;
+    const bool vertical_first = a.x == b.x && b.y == cc.y && cc.x == d.x && d.y == a.y;
+    return (horizontal_first || vertical_first) && a.x != cc.x && a.y != cc.y;
+  }
+
+  // A rectangle pair (IsRectPair) cut to the marked tiles it overlaps, into part_vertices:
+  // one rectangle per run of marked tiles in each tile row, each drawn as the same pair
+  // (corners mapped to the piece, same order and winding). Within a marked tile the pieces
+  // cover exactly the samples the whole rectangle covers: the rectangle's own edges keep
+  // their exact coordinates, and the cuts lie on tile edges (whole pixels), where no sample
+  // lies; every sample inside a piece is covered by exactly one of its two triangles, as it
+  // was by one of the rectangle's, and all are one colour. Drawn whole under the stencil mark,
+  // the rectangle would cost its whole area however little of it lies in changed tiles.
+  void AddRectInTiles(const Vertex* v, const std::vector<std::uint8_t>& tiles_mask) {
+    const float rx0 = std::min(v[0].x, v[2].x), rx1 = std::max(v[0].x, v[2].x);
+    const float ry0 = std::min(v[0].y, v[2].y), ry1 = std::max(v[0].y, v[2].y);
+    const int tx = tiles_x(), ty = tiles_y();
+    const float w = static_cast<float>(options.width_px), h = static_cast<float>(options.height_px);
+    if (!(rx1 > 0.0f && ry1 > 0.0f && rx0 < w && ry0 < h)) return;  // also drops NaN
+    const int a_lo = std::clamp(static_cast<int>(std::floor(rx0 / kTile)), 0, tx - 1);
+    const int a_hi = std::clamp(static_cast<int>(std::floor(rx1 / kTile)), 0, tx - 1);
+    const int b_lo = std::clamp(static_cast<int>(std::floor(ry0 / kTile)), 0, ty - 1);
+    const int b_hi = std::clamp(static_cast<int>(std::floor(ry1 / kTile)), 0, ty - 1);
+    for (int row = b_lo; row <= b_hi; ++row) {
+      const float py0 = std::max(ry0, static_cast<float>(row * kTile));
+      const float py1 = std::min(ry1, static_cast<float>((row + 1) * kTile));
+      if (!(py1 > py0)) continue;
+      for (int a = a_lo; a <= a_hi;) {
+        if (!tiles_mask[static_cast<std::size_t>(row) * tx + a]) {
+          ++a;
+          continue;
+        }
+        int end = a;
+        while (end <= a_hi && tiles_mask[static_cast<std::size_t>(row) * tx + end]) ++end;
+        const float px0 = std::max(rx0, static_cast<float>(a * kTile));
+        const float px1 = std::min(rx1, static_cast<float>(end * kTile));
+        a = end;
+        if (!(px1 > px0)) continue;
+        for (int k = 0; k < 6; ++k) {
+          Vertex q = v[k];
+          q.x = q.x == rx0 ? px0 : px1;
+          q.y = q.y == ry0 ? py0 : py1;
+          part_vertices.push_back(q);
+        }
+      }
+    }
+  }
+
   // The triangles of `list` that can touch a marked tile (per `lists`), in their batches and
   // order, into part_vertices/part_batches: drawn masked to the marked tiles, the others
   // would draw nothing, so leaving them out spares their rasterisation.
@@ -687,18 +755,25 @@ struct Renderer::Impl {
     }
     part_vertices.clear();
     part_batches.clear();
-    auto copy = [&](int first, int count) {
+    auto copy = [&](int first, int count, bool split_rects) {
       const int begin = static_cast<int>(part_vertices.size());
       for (int i = first; i + 3 <= first + count; i += 3) {
-        if (needed[static_cast<std::size_t>(i) / 3]) part_vertices.insert(part_vertices.end(), v.begin() + i, v.begin() + i + 3);
+        const bool need = needed[static_cast<std::size_t>(i) / 3];
+        if (split_rects && i + 6 <= first + count && IsRectPair(&v[static_cast<std::size_t>(i)])) {
+          if (need || needed[static_cast<std::size_t>(i) / 3 + 1]) AddRectInTiles(&v[static_cast<std::size_t>(i)], tiles_mask);
+          i += 3;
+          continue;
+        }
+        if (need) part_vertices.insert(part_vertices.end(), v.begin() + i, v.begin() + i + 3);
       }
       return std::pair{begin, static_cast<int>(part_vertices.size()) - begin};
     };
     for (const DrawBatch& b : list.batches()) {
       DrawBatch p = b;
-      std::tie(p.first, p.count) = copy(b.first, b.count);
-      if (b.kind == DrawBatch::Kind::kStencilFill) {
-        std::tie(p.cover_first, p.cover_count) = copy(b.cover_first, b.cover_count);
+      const bool triangles = b.kind == DrawBatch::Kind::kTriangles;
+      std::tie(p.first, p.count) = copy(b.first, b.count, triangles);
+      if (!triangles) {
+        std::tie(p.cover_first, p.cover_count) = copy(b.cover_first, b.cover_count, false);
         if (p.cover_count == 0) continue;  // it paints no changed tile
       } else if (p.count == 0) {
         continue;
@@ -992,7 +1067,7 @@ struct Renderer::Impl {
     if (masked && tile_rect_vertices == 0) {
       // Nothing moved: the picture is the last one.
     } else if (masked) {
-      MarkRects();
+      UploadTileMask(*changed);
       SelectPart(foreground, tiles, *changed);
       Submit(part_vertices, part_batches, /*masked=*/true);
     } else {
