@@ -236,57 +236,96 @@ class Painter {
     }
   }
 
-  // Runs of equal cells, row by row, merged with the rows above while they repeat exactly,
-  // within bands of 16 rows: a few thousand rectangles for a flat at 2 cm, and a newly swept
-  // cell changes the rectangles of its band only (the renderer redraws only the tiles whose
-  // triangles changed). Adjacent rectangles share their vertices'
-  // exact pixel coordinates, so the translucent tint has no seams.
+  // The swept and missed floor, cut on the renderer's dirty-tile grid (kDirtyTilePx): in each
+  // tile, runs of equal cells row by row, merged with the rows above while they repeat
+  // exactly. A tile's rectangles depend only on the cells under it, so a newly swept cell
+  // changes the rectangles of its own tile only, and the renderer redraws only the tiles
+  // whose triangles changed. Cell edges keep the exact pixel coordinates of the cell grid
+  // and the cuts lie on whole pixels, where no sample lies, so each sample of the floor is
+  // tinted once, whatever the decomposition (the translucent tint has no seams).
   void Coverage() {
     if (!scene_.coverage) return;
     const CoverageLayer& c = *scene_.coverage;
     if (c.nx <= 0 || c.ny <= 0 || c.cells.size() != static_cast<std::size_t>(c.nx) * c.ny) return;
+    // Pixel edges of the cell columns (x grows with i) and rows (y falls as j grows).
+    std::vector<double> xe(static_cast<std::size_t>(c.nx) + 1), ye(static_cast<std::size_t>(c.ny) + 1);
+    for (int i = 0; i <= c.nx; ++i) xe[i] = P(c.origin + Vec2{i * c.cell_m, 0.0}).x;
+    for (int j = 0; j <= c.ny; ++j) ye[j] = P(c.origin + Vec2{0.0, j * c.cell_m}).y;
+    if (!(xe[c.nx] > xe[0]) || !(ye[0] > ye[c.ny])) return;
+    const double tile = kDirtyTilePx;
+    // The cells [lo, hi) whose pixel span meets [t0, t1) (edges ascending when `rising`).
+    auto span = [](const std::vector<double>& e, bool rising, double t0, double t1) {
+      const int n = static_cast<int>(e.size()) - 1;
+      int lo = 0, hi = n;
+      if (rising) {
+        while (lo < n && e[lo + 1] <= t0) ++lo;
+        hi = lo;
+        while (hi < n && e[hi] < t1) ++hi;
+      } else {
+        while (lo < n && e[lo + 1] >= t1) ++lo;
+        hi = lo;
+        while (hi < n && e[hi] > t0) ++hi;
+      }
+      return std::pair{lo, hi};
+    };
     struct Run {
       int i0, i1;  // [i0, i1)
       std::uint8_t value;
-      int j0;      // first row of the merged rectangle
+      double y_bottom;  // pixel y of the merged rectangle's lower edge
     };
-    auto row_runs = [&](int j) {
-      std::vector<Run> runs;
-      const std::uint8_t* row = &c.cells[static_cast<std::size_t>(j) * c.nx];
-      for (int i = 0; i < c.nx;) {
-        int k = i;
-        while (k < c.nx && row[k] == row[i]) ++k;
-        if (row[i] != CoverageLayer::kNotFloor) runs.push_back({i, k, row[i], j});
-        i = k;
-      }
-      return runs;
-    };
-    auto draw = [&](const Run& r, int j_end) {
-      const Vec2 top_left = P(c.origin + Vec2{r.i0 * c.cell_m, j_end * c.cell_m});
-      const Vec2 bottom_right = P(c.origin + Vec2{r.i1 * c.cell_m, r.j0 * c.cell_m});
-      out_->Rect(top_left, bottom_right, r.value == CoverageLayer::kSwept ? palette::kSweptFloor : palette::kMissedFloor);
-    };
-    std::vector<Run> open;
-    constexpr int kBandRows = 16;
-    for (int j = 0; j < c.ny; ++j) {
-      if (j % kBandRows == 0) {
-        for (const Run& r : open) draw(r, j);
+    std::vector<Run> open, next;
+    const int b_first = static_cast<int>(std::floor(ye[c.ny] / tile));
+    const int b_last = static_cast<int>(std::floor(ye[0] / tile));
+    const int a_first = static_cast<int>(std::floor(xe[0] / tile));
+    const int a_last = static_cast<int>(std::floor(xe[c.nx] / tile));
+    for (int b = b_first; b <= b_last; ++b) {
+      const double y0 = b * tile, y1 = (b + 1) * tile;
+      const auto [j_lo, j_hi] = span(ye, false, y0, y1);  // rows j_hi - 1 (top) … j_lo (bottom)
+      for (int a = a_first; a <= a_last; ++a) {
+        const double x0 = a * tile, x1 = (a + 1) * tile;
+        const auto [i_lo, i_hi] = span(xe, true, x0, x1);
+        if (i_lo >= i_hi || j_lo >= j_hi) continue;
+        auto left = [&](int i) { return std::max(xe[i], x0); };
+        auto right = [&](int i) { return std::min(xe[i], x1); };
+        auto draw = [&](const Run& r, double y_top) {
+          const Vec2 top_left{left(r.i0), y_top};
+          const Vec2 bottom_right{right(r.i1), r.y_bottom};
+          // Empty in the vertices' floats: a cell edge within rounding of the tile edge.
+          if (!(static_cast<float>(bottom_right.x) > static_cast<float>(top_left.x)) ||
+              !(static_cast<float>(bottom_right.y) > static_cast<float>(top_left.y))) {
+            return;
+          }
+          out_->Rect(top_left, bottom_right,
+                     r.value == CoverageLayer::kSwept ? palette::kSweptFloor : palette::kMissedFloor);
+        };
         open.clear();
-      }
-      std::vector<Run> runs = row_runs(j);
-      std::vector<Run> next;
-      std::size_t a = 0;
-      for (Run& r : runs) {
-        while (a < open.size() && open[a].i0 < r.i0) draw(open[a++], j);
-        if (a < open.size() && open[a].i0 == r.i0 && open[a].i1 == r.i1 && open[a].value == r.value) {
-          r.j0 = open[a++].j0;  // continues the rectangle from the row below
+        for (int j = j_lo; j < j_hi; ++j) {  // bottom to top
+          const double row_bottom = std::min(ye[j], y1);
+          const double row_top = std::max(ye[j + 1], y0);
+          const std::uint8_t* row = &c.cells[static_cast<std::size_t>(j) * c.nx];
+          next.clear();
+          std::size_t k = 0;
+          for (int i = i_lo; i < i_hi;) {
+            int e = i;
+            while (e < i_hi && row[e] == row[i]) ++e;
+            if (row[i] != CoverageLayer::kNotFloor) {
+              Run r{i, e, row[i], row_bottom};
+              while (k < open.size() && open[k].i0 < i) draw(open[k++], row_bottom);
+              if (k < open.size() && open[k].i0 == i && open[k].i1 == e && open[k].value == row[i]) {
+                r.y_bottom = open[k++].y_bottom;  // continues the rectangle from the row below
+              }
+              next.push_back(r);
+            }
+            i = e;
+          }
+          while (k < open.size()) draw(open[k++], row_bottom);
+          std::swap(open, next);
+          if (j + 1 == j_hi) {
+            for (const Run& r : open) draw(r, row_top);
+          }
         }
-        next.push_back(r);
       }
-      while (a < open.size()) draw(open[a++], j);
-      open = std::move(next);
     }
-    for (const Run& r : open) draw(r, c.ny);
   }
 
   void Paths() {

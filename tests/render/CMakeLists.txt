@@ -1,6 +1,7 @@
 irslam_test(NAME render_frame_clock_test SOURCES frame_clock_test.cc LIBS irslam::render)
 irslam_test(NAME render_layout_test SOURCES layout_test.cc LIBS irslam::render)
 irslam_test(NAME render_renderer_test SOURCES renderer_test.cc LIBS irslam::render)
+irslam_test(NAME render_scene_painter_test SOURCES scene_painter_test.cc LIBS irslam::render)
 irslam_test(NAME render_video_writer_test SOURCES video_writer_test.cc LIBS irslam::render)
 irslam_test(NAME render_world_preview_test SOURCES world_preview_test.cc LIBS irslam::render)
 irslam_test(NAME render_png_writer_pool_test SOURCES png_writer_pool_test.cc LIBS irslam::render)

@@ -256,6 +256,41 @@ TEST(RendererReuseTest, AlternatingBackgroundsAndPartialRedrawsGiveTheSamePixels
   EXPECT_EQ(fresh.stats().backgrounds_drawn, fresh.stats().frames);
 }
 
+TEST(RendererReuseTest, SweepingTheCoverageFloorGivesTheSamePixelsAsDrawingEverything) {
+  RendererOptions fresh_options;
+  fresh_options.reuse_background = false;
+  Renderer reusing, fresh(fresh_options);
+  // The demo room's floor at 2 cm, swept under the robot's disc frame by frame.
+  CoverageLayer c;
+  c.origin = {0.0, 0.0};
+  c.nx = 250;
+  c.ny = 250;
+  c.cells.assign(static_cast<std::size_t>(c.nx) * c.ny, CoverageLayer::kUnswept);
+  for (int j = 0; j < c.ny; ++j) {
+    for (int i = 0; i < c.nx; ++i) {
+      if (i * c.cell_m > 3.0 && j * c.cell_m > 3.0) c.cells[static_cast<std::size_t>(j) * c.nx + i] = CoverageLayer::kNotFloor;
+    }
+  }
+  for (int k = 0; k < 16; ++k) {
+    Scene s = MakeDemoScene(0.3 + 0.015 * k);
+    const Vec2 p = s.robot->translation();
+    for (int j = 0; j < c.ny; ++j) {
+      for (int i = 0; i < c.nx; ++i) {
+        std::uint8_t& cell = c.cells[static_cast<std::size_t>(j) * c.nx + i];
+        const Vec2 q = c.origin + Vec2{(i + 0.5) * c.cell_m, (j + 0.5) * c.cell_m};
+        if (cell == CoverageLayer::kUnswept && Distance(p, q) < s.robot_radius_m) cell = CoverageLayer::kSwept;
+      }
+    }
+    s.coverage = c;
+    const Image& a = reusing.Draw(s);
+    const Image& b = fresh.Draw(s);
+    ASSERT_EQ(a.rgb.size(), b.rgb.size());
+    EXPECT_TRUE(a.rgb == b.rgb) << "frame " << k;
+  }
+  const RenderStats st = reusing.stats();
+  EXPECT_LT(st.tiles_resolved, st.frames * st.tiles_per_frame / 2);
+}
+
 TEST(RendererReuseTest, ARepeatedFrameChangesNoTile) {
   Renderer r;
   const Scene s = MakeDemoScene(0.4);
