@@ -60,6 +60,12 @@ Field Number(std::string key, Ref ref, double lo, double hi, std::string what, b
           }};
 }
 
+// A number whose range the command line shares (apps/value_checks.h): one range, one message.
+template <typename Ref>
+Field Number(std::string key, Ref ref, const Bounds& b) {
+  return Number(std::move(key), ref, b.lo, b.hi, b.what, b.lo_open);
+}
+
 template <typename Ref>
 Field Integer(std::string key, Ref ref, std::int64_t lo, std::int64_t hi, std::string what) {
   return {std::move(key),
@@ -111,26 +117,25 @@ const std::vector<Field>& Schema() {
                    if (!v.is_number_unsigned()) throw BadValue{"a non-negative integer below 2^64"};
                    c.seed = v.get<std::uint64_t>();
                  }});
-    f.push_back(Number("duration_s", [](RunConfig& c) -> double& { return c.duration_s; }, 0.0, 86400.0,
-                       "simulated seconds", true));
-    f.push_back(Number("physics_rate_hz", [](RunConfig& c) -> double& { return c.physics_rate_hz; }, 50.0,
-                       2000.0, "physics steps per second"));
+    f.push_back(Number("duration_s", [](RunConfig& c) -> double& { return c.duration_s; }, kDurationBounds));
+    f.push_back(Number("physics_rate_hz", [](RunConfig& c) -> double& { return c.physics_rate_hz; },
+                       kPhysicsRateBounds));
     f.push_back(Number("wheel_radius_tolerance_rel",
-                       [](RunConfig& c) -> double& { return c.wheel_radius_tolerance_rel; }, 0.0, 0.05,
-                       "relative sigma of each wheel's true radius"));
+                       [](RunConfig& c) -> double& { return c.wheel_radius_tolerance_rel; },
+                       kWheelToleranceBounds));
     f.push_back(Choice("controller.kind", {"vacuum", "wall-follow", "bounce", "script"},
                        [](const RunConfig& c) { return c.controller.kind; },
                        [](RunConfig& c, const std::string& n) { c.controller.kind = n; }));
     f.push_back(Number("controller.follow_distance_m",
-                       [](RunConfig& c) -> double& { return c.controller.follow_distance_m; }, 0.12, 0.6,
-                       "wall-following distance in metres"));
+                       [](RunConfig& c) -> double& { return c.controller.follow_distance_m; },
+                       kFollowDistanceBounds));
     f.push_back(Number("controller.vacuum.edge_distance_m",
-                       [](RunConfig& c) -> double& { return c.controller.vacuum.edge_distance_m; }, 0.1, 0.6,
-                       "the vacuum's edge-cleaning distance in metres"));
+                       [](RunConfig& c) -> double& { return c.controller.vacuum.edge_distance_m; },
+                       kEdgeDistanceBounds));
     f.push_back(Flag("controller.vacuum.react_to_held_bumper",
                      [](RunConfig& c) -> bool& { return c.controller.vacuum.react_to_held_bumper; }));
     f.push_back(Number("controller.speed_m_s", [](RunConfig& c) -> double& { return c.controller.speed_m_s; },
-                       0.02, 0.3, "cruise speed in m/s"));
+                       kSpeedBounds));
     f.push_back({"controller.script", [](const RunConfig& c) { return ScriptToJson(c.controller.script); },
                  [](RunConfig& c, const ordered_json& v) {
                    try {
@@ -148,11 +153,10 @@ const std::vector<Field>& Schema() {
     f.push_back(Flag("estimator.model_spot", [](RunConfig& c) -> bool& { return c.model_spot; }));
     f.push_back(Flag("estimator.estimate_wheels", [](RunConfig& c) -> bool& { return c.estimate_wheels; }));
     f.push_back(Number("estimator.contact_slip_sigma_rel",
-                       [](RunConfig& c) -> double& { return c.contact_slip_sigma_rel; }, 0.0, 10.0,
-                       "relative sigma of the counts while the bumper is pressed"));
+                       [](RunConfig& c) -> double& { return c.contact_slip_sigma_rel; }, kContactSlipBounds));
     f.push_back(Number("estimator.contact_slip_correlation",
-                       [](RunConfig& c) -> double& { return c.contact_slip_correlation; }, 0.0, 1.0,
-                       "correlation of the two wheels' contact slip"));
+                       [](RunConfig& c) -> double& { return c.contact_slip_correlation; },
+                       kContactSlipCorrelationBounds));
     f.push_back(Number("estimator.contact_impact_heading_sigma_rad",
                        [](RunConfig& c) -> double& { return c.contact_impact_heading_sigma_rad; }, 0.0, 1.0,
                        "heading sigma of a contact's impact (rad)"));
@@ -161,7 +165,7 @@ const std::vector<Field>& Schema() {
                        "travel sigma of a contact's impact (m)"));
     f.push_back(Flag("estimator.model_quantisation", [](RunConfig& c) -> bool& { return c.model_quantisation; }));
     f.push_back(Number("estimator.wheel_base_scale", [](RunConfig& c) -> double& { return c.wheel_base_scale; },
-                       kWheelBaseScaleBounds.lo, kWheelBaseScaleBounds.hi, kWheelBaseScaleBounds.what));
+                       kWheelBaseScaleBounds));
     // The odometry noise: "calibrated" (this build's constants for the mode, shown) or given.
     f.push_back({"estimator.odometry_noise",
                  [](const RunConfig& c) {
@@ -173,9 +177,12 @@ const std::vector<Field>& Schema() {
                                        {"correlation", n.correlation}};
                  },
                  [](RunConfig& c, const ordered_json& v) {
-                   const BadValue bad{"{\"source\": \"calibrated\" | \"given\", \"a_u\": a in [0, 1], "
-                                      "\"b_u\": b in [0, 100] counts, \"c_u\": c in [0, 1] (optional, 0), "
-                                      "\"correlation\": rho in [-1, 1]}"};
+                   // The ranges of --odometry-noise (c_u shares a_u's).
+                   const BadValue bad{"{\"source\": \"calibrated\" | \"given\", \"a_u\": a in " +
+                                      RangeText(kOdometryNoiseABounds) + ", \"b_u\": b in " +
+                                      RangeText(kOdometryNoiseBBounds) + " counts, \"c_u\": c in " +
+                                      RangeText(kOdometryNoiseABounds) +
+                                      " (optional, 0), \"correlation\": rho in [-1, 1]}"};
                    const bool has_c = v.is_object() && v.contains("c_u");
                    if (!v.is_object() || v.size() != (has_c ? 5u : 4u) || !v.contains("source") ||
                        !v["source"].is_string()) {
@@ -190,8 +197,8 @@ const std::vector<Field>& Schema() {
                    n.b_u = v["b_u"].get<double>();
                    n.correlation = v["correlation"].get<double>();
                    n.c_u = has_c ? v["c_u"].get<double>() : 0.0;
-                   if (n.a_u < 0 || n.a_u > 1 || n.b_u < 0 || n.b_u > 100 || n.c_u < 0 || n.c_u > 1 ||
-                       std::abs(n.correlation) > 1) {
+                   if (CheckNumber(n.a_u, kOdometryNoiseABounds) || CheckNumber(n.b_u, kOdometryNoiseBBounds) ||
+                       CheckNumber(n.c_u, kOdometryNoiseABounds) || std::abs(n.correlation) > 1) {
                      throw bad;
                    }
                    const std::string source = v["source"].get<std::string>();

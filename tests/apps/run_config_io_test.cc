@@ -4,8 +4,10 @@
 #include "apps/run_config_io.h"
 
 #include <gtest/gtest.h>
-
 #include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
 
 #include "apps/output_guard.h"
 #include "core/angle.h"
@@ -95,7 +97,7 @@ TEST(RunConfigIoTest, WrongValuesNameTheFileTheKeyAndTheValidValues) {
   EXPECT_EQ(ConfigReadMessage(Edited([](auto& j) { j["estimator"]["kind"] = "kalman"; })),
             "c.json: /estimator/kind: expected one of none, ekf, fej, got \"kalman\"");
   EXPECT_EQ(ConfigReadMessage(Edited([](auto& j) { j["duration_s"] = -5; })),
-            "c.json: /duration_s: expected simulated seconds in (0, 86400], got -5");
+            "c.json: /duration_s: expected simulated seconds in [0.1, 86400], got -5");
   EXPECT_EQ(ConfigReadMessage(Edited([](auto& j) { j["estimator"]["scenario"]["max_branches"] = 2.5; })),
             "c.json: /estimator/scenario/max_branches: expected branches (an integer) in [1, 1000], got 2.5");
   EXPECT_EQ(ConfigReadMessage(Edited([](auto& j) { j["estimator"]["model_spot"] = "yes"; })),
@@ -104,6 +106,40 @@ TEST(RunConfigIoTest, WrongValuesNameTheFileTheKeyAndTheValidValues) {
             "c.json: /seed: expected a non-negative integer below 2^64, got -1");
   EXPECT_EQ(ConfigReadMessage(Edited([](auto& j) { j["controller"]["kind"] = "zigzag"; })),
             "c.json: /controller/kind: expected one of vacuum, wall-follow, bounce, script, got \"zigzag\"");
+}
+
+// A key the command line also sets takes exactly the command line's values (the message
+// strings of the CLI are checked in cli_test.cc: "--duration: expected simulated seconds in
+// [0.1, 86400]"): its ends are accepted, the next doubles outside them are not.
+TEST(RunConfigIoTest, KeysTheCommandLineAlsoSetsHaveItsRanges) {
+  struct Key {
+    const char* setting;
+    double lo, hi;
+  };
+  for (const Key& k : {Key{"duration_s", 0.1, 86400.0}, Key{"physics_rate_hz", 50.0, 2000.0},
+                       Key{"wheel_radius_tolerance_rel", 0.0, 0.05},
+                       Key{"controller.follow_distance_m", 0.12, 0.6},
+                       Key{"controller.vacuum.edge_distance_m", 0.1, 0.6},
+                       Key{"controller.speed_m_s", 0.02, 0.3},
+                       Key{"estimator.contact_slip_sigma_rel", 0.0, 10.0},
+                       Key{"estimator.contact_slip_correlation", 0.0, 1.0},
+                       Key{"estimator.wheel_base_scale", 0.9, 1.1}}) {
+    auto accepts = [&](double v) {
+      RunConfig c;
+      char text[128];
+      std::snprintf(text, sizeof text, "%s=%.17g", k.setting, v);
+      try {
+        ApplySetting(c, text);
+      } catch (const UsageError&) {
+        return false;
+      }
+      return true;
+    };
+    EXPECT_TRUE(accepts(k.lo)) << k.setting;
+    EXPECT_TRUE(accepts(k.hi)) << k.setting;
+    EXPECT_FALSE(accepts(std::nextafter(k.lo, -1e300))) << k.setting;
+    EXPECT_FALSE(accepts(std::nextafter(k.hi, 1e300))) << k.setting;
+  }
 }
 
 TEST(RunConfigIoTest, MissingKeyIsAnErrorNotASilentDefault) {
