@@ -492,7 +492,7 @@ struct Renderer::Impl {
   // it is drawn as it was; only the samples under X or Y can change. Only the kBlock × kBlock pixel blocks such triangles can touch (grown by kMargin)
   // are resolved; the tiles whose background changed are resolved whole. Stencil fans write
   // no colour (their covers do, and come after them), so they are left out. The rectangles
-  // are appended to rect_vertices after the tiles' (which the stencil mark uses) and uploaded.
+  // are appended to rect_vertices after the tiles' (the changed tiles whole) and uploaded.
   static constexpr int kBlock = 4;
   void AddResolveBlocks(const std::vector<std::uint8_t>& background_changed) {
     const int tx = tiles_x(), w = options.width_px, h = options.height_px;
@@ -706,7 +706,7 @@ struct Renderer::Impl {
   // cover exactly the samples the whole rectangle covers: the rectangle's own edges keep
   // their exact coordinates, and the cuts lie on tile edges (whole pixels), where no sample
   // lies; every sample inside a piece is covered by exactly one of its two triangles, as it
-  // was by one of the rectangle's, and all are one colour. Drawn whole under the stencil mark,
+  // was by one of the rectangle's, and all are one colour. Drawn whole under the tile mask,
   // the rectangle would cost its whole area however little of it lies in changed tiles.
   void AddRectInTiles(const Vertex* v, const std::vector<std::uint8_t>& tiles_mask) {
     const float rx0 = std::min(v[0].x, v[2].x), rx1 = std::max(v[0].x, v[2].x);
