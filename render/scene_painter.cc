@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/angle.h"
@@ -278,12 +279,14 @@ class Painter {
     const int b_last = static_cast<int>(std::floor(ye[0] / tile));
     const int a_first = static_cast<int>(std::floor(xe[0] / tile));
     const int a_last = static_cast<int>(std::floor(xe[c.nx] / tile));
+    std::vector<std::pair<int, int>> columns;  // the cells of each tile column, once
+    for (int a = a_first; a <= a_last; ++a) columns.push_back(span(xe, true, a * tile, (a + 1) * tile));
     for (int b = b_first; b <= b_last; ++b) {
       const double y0 = b * tile, y1 = (b + 1) * tile;
       const auto [j_lo, j_hi] = span(ye, false, y0, y1);  // rows j_hi - 1 (top) … j_lo (bottom)
       for (int a = a_first; a <= a_last; ++a) {
         const double x0 = a * tile, x1 = (a + 1) * tile;
-        const auto [i_lo, i_hi] = span(xe, true, x0, x1);
+        const auto [i_lo, i_hi] = columns[static_cast<std::size_t>(a - a_first)];
         if (i_lo >= i_hi || j_lo >= j_hi) continue;
         auto left = [&](int i) { return std::max(xe[i], x0); };
         auto right = [&](int i) { return std::min(xe[i], x1); };
