@@ -174,8 +174,8 @@ struct Renderer::Impl {
   Gl gl;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth_stencil = 0;
   GLuint resolve_fbo = 0, resolve_color = 0;
-  // A vertex array with its own buffer: `lists` for the draw lists, `rects` for the tile
-  // rectangles of the mark and the resolve.
+  // A vertex array with its own buffer: `lists` for the draw lists, `rects` for the
+  // rectangles the resolve covers.
   struct VertexStream {
     GLuint vao = 0, vbo = 0;
     std::size_t capacity_bytes = 0;
@@ -492,7 +492,7 @@ struct Renderer::Impl {
   // it is drawn as it was; only the samples under X or Y can change. Only the kBlock × kBlock pixel blocks such triangles can touch (grown by kMargin)
   // are resolved; the tiles whose background changed are resolved whole. Stencil fans write
   // no colour (their covers do, and come after them), so they are left out. The rectangles
-  // are appended to rect_vertices after the tiles' (the changed tiles whole) and uploaded.
+  // are appended to rect_vertices and uploaded.
   static constexpr int kBlock = 4;
   void AddResolveBlocks(const std::vector<std::uint8_t>& background_changed) {
     const int tx = tiles_x(), w = options.width_px, h = options.height_px;
@@ -1060,11 +1060,16 @@ struct Renderer::Impl {
       }
     }
     if (current_background >= 0) backgrounds[static_cast<std::size_t>(current_background)].last_used = ++use_count;
-    // The changed tiles' rectangles, for the mark and the resolve (everything when unset).
-    UploadTileRects(changed ? &*changed : nullptr);
-    const std::size_t tile_rect_vertices = rect_vertices.size();
-    if (masked && !rect_vertices.empty()) AddResolveBlocks(background_changed);
-    if (masked && tile_rect_vertices == 0) {
+    // The rectangles to resolve: in a masked frame the blocks under what changed, in any
+    // other the changed tiles whole (everything when unset).
+    const bool nothing_changed = masked && Count(*changed) == 0;
+    if (masked) {
+      rect_vertices.clear();
+      if (!nothing_changed) AddResolveBlocks(background_changed);
+    } else {
+      UploadTileRects(changed ? &*changed : nullptr);
+    }
+    if (nothing_changed) {
       // Nothing moved: the picture is the last one.
     } else if (masked) {
       UploadTileMask(*changed);
@@ -1079,8 +1084,6 @@ struct Renderer::Impl {
     if (backgrounds.empty()) {
       Blit(msaa_fbo, resolve_fbo, whole);
       gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
-    } else if (masked) {
-      ResolveRects(tile_rect_vertices, rect_vertices.size() - tile_rect_vertices);
     } else {
       ResolveRects(0, rect_vertices.size());
     }
