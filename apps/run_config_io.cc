@@ -21,7 +21,6 @@ namespace {
 
 using nlohmann::ordered_json;
 constexpr const char* kFormat = "irslam-run-config 1";
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A value that does not fit its key: the text after "expected"; for a value inside the key's
 // (a segment of controller.script), where below the key it is and what is there.
@@ -30,14 +29,6 @@ struct BadValue {
   std::string at{};
   std::string got{};
 };
-
-std::string Human(double v) {
-  if (v == kInf) return "inf";
-  if (v == -kInf) return "-inf";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 // One key of the configuration: how to write it and how to read it back.
 struct Field {
@@ -51,7 +42,7 @@ Field Number(std::string key, Ref ref, double lo, double hi, std::string what, b
   return {std::move(key),
           [ref](const RunConfig& c) { return ordered_json(ref(const_cast<RunConfig&>(c))); },
           [ref, lo, hi, what, lo_open](RunConfig& c, const ordered_json& v) {
-            const std::string range = (lo_open ? "(" : "[") + Human(lo) + ", " + Human(hi) + "]";
+            const std::string range = RangeText({lo, hi, "", lo_open});
             if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() > hi ||
                 (lo_open ? v.get<double>() <= lo : v.get<double>() < lo)) {
               throw BadValue{what + " in " + range};
@@ -208,8 +199,8 @@ const std::vector<Field>& Schema() {
                      c.odometry_noise.reset();
                      const slam::OdometryNoise k = CalibratedNoise(c);  // needs estimate_wheels read first
                      if (n.a_u != k.a_u || n.b_u != k.b_u || n.c_u != k.c_u || n.correlation != k.correlation) {
-                       throw BadValue{"this build's calibrated values (a_u " + Human(k.a_u) + ", b_u " +
-                                      Human(k.b_u) + ", c_u " + Human(k.c_u) + ", correlation " + Human(k.correlation) +
+                       throw BadValue{"this build's calibrated values (a_u " + HumanNumber(k.a_u) + ", b_u " +
+                                      HumanNumber(k.b_u) + ", c_u " + HumanNumber(k.c_u) + ", correlation " + HumanNumber(k.correlation) +
                                       ") with source \"calibrated\"; other values need \"source\": \"given\""};
                      }
                    } else {
