@@ -2,6 +2,10 @@
 // and flags. Exit status: 0 success, 2 bad input (message on stderr), 1 internal failure.
 #include <CLI/CLI.hpp>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -13,8 +17,27 @@
 #include "apps/version.h"
 #include "worlds/world_error.h"
 
+namespace {
+
+// Scenario association copies a branch's filter, and with it a covariance of up to a few
+// hundred kilobytes, many times a second. glibc's defaults serve blocks above 128 KiB with
+// mmap and give freed memory at the top of the heap back to the kernel, so those copies
+// fault their pages in again and again (in a 600 s apartment run 0.05–0.08 s of system time,
+// about a tenth of the scenario loop). Fixed thresholds keep the memory for reuse; they also
+// turn off glibc's adaptive thresholds, which would reach the same state only for the sizes
+// already freed once.
+void KeepFreedMemoryForReuse() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+#endif
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace irslam::app;
+  KeepFreedMemoryForReuse();
   CLI::App cli{"irslam — physics-grounded testbed for Scenario Based SLAM with two IR range finders"};
   cli.require_subcommand(1);
   cli.set_help_all_flag("--help-all", "Help for every subcommand");
