@@ -626,7 +626,10 @@ std::string FindPlotPython() {
   if (const char* env = std::getenv("IRSLAM_PYTHON"); env && *env) {
     candidates.push_back(env);
   } else {
-    candidates = {"python3", "/usr/bin/python3"};
+    // Debian's first: the project's set-up installs python3-matplotlib there, and python3 on
+    // PATH may be a version manager's shim (pyenv: 0.7 s of shell scripts per probe, here
+    // without matplotlib) that would delay every sweep before its runs start.
+    candidates = {"/usr/bin/python3", "python3"};
   }
   for (const std::string& p : candidates) {
     const std::string probe =

@@ -107,8 +107,8 @@ class PlotProcesses {
 };
 // PlotProcesses(dir, python, processes).Draw(), for CSVs that are already complete.
 void WritePlots(const std::filesystem::path& dir, const std::string& python, int processes = 1);
-// The Python interpreter that has matplotlib: $IRSLAM_PYTHON, else python3 on PATH, else
-// /usr/bin/python3 (Debian's, where python3-matplotlib installs). Throws UsageError saying
+// The Python interpreter that has matplotlib: $IRSLAM_PYTHON, else /usr/bin/python3 (Debian's,
+// where python3-matplotlib installs), else python3 on PATH. Throws UsageError saying
 // how to get it (or to pass --no-plots) when none has it. The check finds the package
 // without importing it (an import costs about a second before the runs start).
 std::string FindPlotPython();

@@ -34,6 +34,15 @@ COLOURS = {"fej": "#1f5fbf", "ekf": "#d0452b", "none": "#e08a00"}
 SAVE = {"dpi": 150, "metadata": {"Software": None}}
 
 
+def set_margins(fig, left, right, bottom, top, wspace=0.2, hspace=0.2):
+    """Margins in inches. Fixed margins instead of tight_layout, which lays out every tick
+    label once more before savefig draws them (a quarter of a plot's time); the labels these
+    plots carry fit in them."""
+    width, height = fig.get_size_inches()
+    fig.subplots_adjust(left=left / width, right=1 - right / width, bottom=bottom / height,
+                        top=1 - top / height, wspace=wspace, hspace=hspace)
+
+
 def number(text):
     return float(text) if text not in ("", "nan") else math.nan
 
@@ -105,7 +114,7 @@ def plot_anees(out_dir, summary, nees):
     axes[-1].set_xlabel("time (s)")
     fig.suptitle("%s: ANEES(k) over %d runs (seeds %d-%d)" % (
         summary["world"], summary["runs"], summary["first_seed"], summary["first_seed"] + summary["runs"] - 1))
-    fig.tight_layout()
+    set_margins(fig, 0.75, 0.15, 0.5, 0.45, hspace=0.12)
     fig.savefig(os.path.join(out_dir, "anees.png"), **SAVE)
     plt.close(fig)
 
@@ -126,7 +135,7 @@ def plot_errors(out_dir, summary, errors):
             ax.plot(t, e, lw=0.8, color=COLOURS.get(est), label="error")
             ax.set_ylabel(label)
             ax.grid(True, lw=0.3)
-            ax.set_title("seed %d" % summary["errors_first_run_seed"], fontsize=9)
+            ax.set_title("seed %d" % summary["errors_first_run_seed"], fontsize=9, y=1.0)
             ax.legend(loc="upper left", fontsize=7)
             ax = axes[1][col]
             ax.plot(t, k * columns["rmse_%s_%s" % (q, u)], lw=0.8, color=COLOURS.get(est),
@@ -134,12 +143,12 @@ def plot_errors(out_dir, summary, errors):
             ax.plot(t, k * columns["sigma_%s_%s" % (q, u)], lw=0.8, ls="--", color="k",
                     label="RMS σ")
             ax.set_ylabel("RMS " + label)
-            ax.set_title("%d runs" % summary["runs"], fontsize=9)
+            ax.set_title("%d runs" % summary["runs"], fontsize=9, y=1.0)
             ax.grid(True, lw=0.3)
             ax.legend(loc="upper left", fontsize=7)
             ax.set_xlabel("time (s)")
         fig.suptitle("%s, %s: estimate − truth" % (summary["world"], est))
-        fig.tight_layout()
+        set_margins(fig, 0.7, 0.15, 0.5, 0.6, wspace=0.3, hspace=0.22)
         fig.savefig(os.path.join(out_dir, "errors_%s.png" % est), **SAVE)
         plt.close(fig)
 
@@ -164,8 +173,9 @@ def plot_ate(out_dir, summary, runs):
         ax.set_yscale("log")
     ax.set_ylabel("ATE, unaligned RMSE (cm)")
     ax.grid(True, axis="y", lw=0.3)
-    ax.set_title("%s: %d runs, %.0f s each" % (summary["world"], summary["runs"], summary["config"]["duration_s"]))
-    fig.tight_layout()
+    ax.set_title("%s: %d runs, %.0f s each" % (summary["world"], summary["runs"], summary["config"]["duration_s"]),
+                 y=1.0)
+    set_margins(fig, 0.75, 0.15, 0.45, 0.4)
     fig.savefig(os.path.join(out_dir, "ate_boxplot.png"), **SAVE)
     plt.close(fig)
 
