@@ -39,7 +39,7 @@ std::size_t PipeFrameBytes(VideoFormat format, int w, int h) {
 // and writing `output` (`output_format` forces a muxer, e.g. "null" for the check).
 std::vector<std::string> FfmpegArgs(const std::string& ffmpeg, VideoFormat format, int w, int h,
                                     double fps, int crf, const std::string& preset,
-                                    const std::string& tune, const std::string& output,
+                                    const std::string& tune, int threads, const std::string& output,
                                     const std::string& output_format) {
   const bool mp4 = format == VideoFormat::kMp4;
   const int pw = mp4 ? EvenUp(w) : w, ph = mp4 ? EvenUp(h) : h;
@@ -50,6 +50,7 @@ std::vector<std::string> FfmpegArgs(const std::string& ffmpeg, VideoFormat forma
   if (mp4) {
     a.insert(a.end(), {"-c:v", "libx264", "-preset", preset});
     if (!tune.empty()) a.insert(a.end(), {"-tune", tune});
+    if (threads > 0) a.insert(a.end(), {"-threads", std::to_string(threads)});
     // The frames are BT.709 limited range (ConvertChanged); say so, so players do not guess.
     a.insert(a.end(), {"-crf", std::to_string(crf), "-pix_fmt", "yuv420p", "-color_range", "tv",
                        "-colorspace", "bt709", "-color_primaries", "bt709", "-color_trc", "bt709",
@@ -106,7 +107,7 @@ VideoFormat VideoWriter::FormatForPath(const std::string& path) {
 void VideoWriter::CheckFfmpeg(const std::string& ffmpeg, VideoFormat format) {
   constexpr int kSize = 16;
   const std::vector<std::string> args =
-      FfmpegArgs(ffmpeg, format, kSize, kSize, 10.0, 20, "ultrafast", "", "-", "null");
+      FfmpegArgs(ffmpeg, format, kSize, kSize, 10.0, 20, "ultrafast", "", 1, "-", "null");
   Child child = Spawn(args, /*capture_stderr=*/true);
   std::vector<unsigned char> frame(PipeFrameBytes(format, kSize, kSize));
   for (std::size_t i = 0; i < frame.size(); ++i) frame[i] = static_cast<unsigned char>(i * 7);
@@ -143,13 +144,18 @@ VideoWriter::VideoWriter(const VideoOptions& options)
   if (!(std::isfinite(options.fps) && options.fps > 0.0)) {
     throw RenderError(options.path + ": fps must be positive, got " + FormatNumber(options.fps));
   }
+  if (options.x264_threads < 0) {
+    throw RenderError(options.path + ": x264_threads must be 0 (x264's choice) or more, got " +
+                      std::to_string(options.x264_threads));
+  }
   if (options.queue_frames < 1) {
     throw RenderError(options.path + ": queue_frames must be at least 1, got " +
                       std::to_string(options.queue_frames));
   }
   const std::vector<std::string> args =
       FfmpegArgs(options.ffmpeg, format_, options.width_px, options.height_px, options.fps,
-                 options.crf, options.x264_preset, options.x264_tune, options.path, "");
+                 options.crf, options.x264_preset, options.x264_tune, options.x264_threads,
+                 options.path, "");
   const Child child = Spawn(args, /*capture_stderr=*/false);
   pid_ = child.pid;
   stdin_fd_ = child.stdin_fd;

@@ -39,6 +39,11 @@ struct VideoOptions {
   // "veryfast" and decodes closer to the frames (PSNR 58 vs 48 dB), for files 2.5× larger.
   std::string x264_preset{"ultrafast"};
   std::string x264_tune{"animation"};  // empty: none
+  // x264's threads; 0: its own choice (1.5 per core, frame-parallel). One is faster here:
+  // frames arrive one by one from the renderer, which holds the cores, and x264 at
+  // "ultrafast" needs about 2 ms a frame, so its frame threads only wake and wait (README,
+  // "Video": 0.6 s less wall and CPU on the 10-minute run).
+  int x264_threads{1};
   int queue_frames{3};              // hand-off buffers between the caller and the writer
 };
 

@@ -116,42 +116,47 @@ TEST(VideoWriterTest, Mp4FramesDecodeToTheirColoursWhereverTheyChanged) {
   // The writer converts to BT.709 yuv420p itself, only in the blocks that changed since the
   // last frame, and tags the stream: decoded, every frame must show its own colours — the
   // bands, and the square where it is now, not where it was.
+  // Both with one x264 thread (the default) and with x264's own frame threads.
   VideoWriter::CheckFfmpeg("ffmpeg", VideoFormat::kMp4);
-  const std::string path = ::testing::TempDir() + "render_video_colours.mp4";
-  const int w = 192, h = 96;
-  VideoOptions o;
-  o.path = path;
-  o.width_px = w;
-  o.height_px = h;
-  o.crf = 10;
-  std::vector<Image> sent;
-  {
-    VideoWriter video(o);
-    for (int k = 0; k < 8; ++k) {
-      sent.push_back(Bands(w, h, 8 + 16 * k));
-      video.AddFrame(sent.back());
-    }
-    video.Close();
-  }
-  const std::vector<Image> got = DecodeFrames(path, w, h);
-  ASSERT_EQ(got.size(), sent.size());
-  for (std::size_t k = 0; k < got.size(); ++k) {
-    int worst = 0;
-    // Sample points inside the flat areas (chroma is shared by 2×2 blocks, and x264 smooths
-    // edges): every 8th pixel at least 4 px from any colour edge.
-    for (int y = 4; y < h - 4; y += 8) {
-      for (int x = 4; x < w - 4; x += 8) {
-        bool flat = true;
-        const Rgb c = sent[k].at(x, y);
-        for (int dy = -4; dy <= 4 && flat; ++dy) {
-          for (int dx = -4; dx <= 4 && flat; ++dx) flat = sent[k].at(x + dx, y + dy) == c;
-        }
-        if (!flat) continue;
-        const Rgb d = got[k].at(x, y);
-        worst = std::max({worst, std::abs(d.r - c.r), std::abs(d.g - c.g), std::abs(d.b - c.b)});
+  for (const int threads : {1, 0}) {
+    SCOPED_TRACE("x264_threads " + std::to_string(threads));
+    const std::string path = ::testing::TempDir() + "render_video_colours.mp4";
+    const int w = 192, h = 96;
+    VideoOptions o;
+    o.path = path;
+    o.width_px = w;
+    o.height_px = h;
+    o.crf = 10;
+    o.x264_threads = threads;
+    std::vector<Image> sent;
+    {
+      VideoWriter video(o);
+      for (int k = 0; k < 8; ++k) {
+        sent.push_back(Bands(w, h, 8 + 16 * k));
+        video.AddFrame(sent.back());
       }
+      video.Close();
     }
-    EXPECT_LE(worst, 6) << "frame " << k;
+    const std::vector<Image> got = DecodeFrames(path, w, h);
+    ASSERT_EQ(got.size(), sent.size());
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      int worst = 0;
+      // Sample points inside the flat areas (chroma is shared by 2×2 blocks, and x264 smooths
+      // edges): every 8th pixel at least 4 px from any colour edge.
+      for (int y = 4; y < h - 4; y += 8) {
+        for (int x = 4; x < w - 4; x += 8) {
+          bool flat = true;
+          const Rgb c = sent[k].at(x, y);
+          for (int dy = -4; dy <= 4 && flat; ++dy) {
+            for (int dx = -4; dx <= 4 && flat; ++dx) flat = sent[k].at(x + dx, y + dy) == c;
+          }
+          if (!flat) continue;
+          const Rgb d = got[k].at(x, y);
+          worst = std::max({worst, std::abs(d.r - c.r), std::abs(d.g - c.g), std::abs(d.b - c.b)});
+        }
+      }
+      EXPECT_LE(worst, 6) << "frame " << k;
+    }
   }
 }
 
@@ -210,6 +215,10 @@ TEST(VideoWriterTest, RejectsWrongFrameSizeAndUnknownFormat) {
   EXPECT_EQ(VideoWriter::FormatForPath("out/RUN.MP4"), VideoFormat::kMp4);
   EXPECT_EQ(VideoWriter::FormatForPath("a.gif"), VideoFormat::kGif);
   EXPECT_THROW(VideoWriter::FormatForPath("a.avi"), RenderError);
+  VideoOptions negative_threads;
+  negative_threads.path = ::testing::TempDir() + "threads.mp4";
+  negative_threads.x264_threads = -1;
+  EXPECT_THROW(VideoWriter{negative_threads}, RenderError);
   VideoOptions o;
   o.path = ::testing::TempDir() + "size.mp4";
   o.width_px = 64;
