@@ -22,10 +22,10 @@ namespace {
 // Scenario association copies a branch's filter, and with it a covariance of up to a few
 // hundred kilobytes, many times a second. glibc's defaults serve blocks above 128 KiB with
 // mmap and give freed memory at the top of the heap back to the kernel, so those copies
-// fault their pages in again and again (in a 600 s apartment run 0.05–0.08 s of system time,
-// about a tenth of the scenario loop). Fixed thresholds keep the memory for reuse; they also
-// turn off glibc's adaptive thresholds, which would reach the same state only for the sizes
-// already freed once.
+// fault their pages in again and again (r2v_05ba1a32_diag, 600 s, scenario: 0.63 CPU s with
+// the defaults, 0.54 s with these thresholds). Fixed thresholds keep the memory for reuse;
+// they also turn off glibc's adaptive thresholds, which would reach the same state only for
+// the sizes already freed once.
 void KeepFreedMemoryForReuse() {
 #if defined(__GLIBC__)
   mallopt(M_MMAP_THRESHOLD, 32 << 20);

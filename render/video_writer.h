@@ -42,7 +42,7 @@ struct VideoOptions {
   // x264's threads; 0: its own choice (1.5 per core, frame-parallel). One is faster here:
   // frames arrive one by one from the renderer, which holds the cores, and x264 at
   // "ultrafast" needs about 2 ms a frame, so its frame threads only wake and wait (README,
-  // "Video": 0.6 s less wall and CPU on the 10-minute run).
+  // "Speed": the 10-minute run 8.24 → 7.53 s wall, 12.2 → 11.7 CPU s).
   int x264_threads{1};
   int queue_frames{3};              // hand-off buffers between the caller and the writer
 };
