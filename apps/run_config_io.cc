@@ -295,6 +295,10 @@ const std::vector<Field>& Schema() {
     IRSLAM_SCENARIO_NUMBER(duplicate_angle_rad, 0.0, kPi, "an angle in radians");
     IRSLAM_SCENARIO_NUMBER(duplicate_angle_sigmas, 0.0, 1e3, "a number of sigmas");
     IRSLAM_SCENARIO_NUMBER(duplicate_offset_m, 0.0, 100.0, metres);
+    f.push_back(Flag("estimator.scenario.fuse_lines", [](RunConfig& c) -> bool& { return c.scenario.fuse_lines; }));
+    f.push_back(Flag("estimator.scenario.fuse_observability_constrained", [](RunConfig& c) -> bool& { return c.scenario.fuse_observability_constrained; }));
+    IRSLAM_SCENARIO_NUMBER(fuse_sigma_m, 0.0, 100.0, metres);
+    IRSLAM_SCENARIO_NUMBER(fuse_sigma_rad, 0.0, kPi, "an angle in radians");
 #undef IRSLAM_SCENARIO_NUMBER
 #undef IRSLAM_SCENARIO_INT
     static_assert(sizeof(Scenario) > 0);

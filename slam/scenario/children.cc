@@ -269,7 +269,7 @@ void MaterialiseChild(ScenarioBranch& nb, const Child& child, const ScoredScan& 
     }
   }
   MaintainTracks(nb, tracks);
-  FuseCoincidentLines(nb, o);
+  if (o.fuse_lines) FuseCoincidentLines(nb, o);
   nb.rectilinear.Apply(nb.filter);
 }
 

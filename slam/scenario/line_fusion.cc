@@ -6,12 +6,39 @@
 #include <vector>
 
 #include <Eigen/Cholesky>
+#include <Eigen/SVD>
 
 #include "core/angle.h"
 #include "slam/map_lines.h"
 #include "slam/wall_model.h"
 
 namespace irslam::slam::scenario {
+
+Eigen::Matrix3d FeatureGaugeRows(const StateBlock& b, const Eigen::Vector3d& params) {
+  Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+  if (b.kind == StateKind::kWall) {
+    const Vec2 u = UnitVector(params(1)), n = Perp(u);
+    N.row(0) << n.x, n.y, Dot(u, b.anchor);
+    N.row(1) << 0.0, 0.0, 1.0;
+  } else {
+    N.row(0) << 1.0, 0.0, -params(1);
+    N.row(1) << 0.0, 1.0, params(0);
+    N.row(2) << 0.0, 0.0, 1.0;
+  }
+  return N;
+}
+
+Eigen::MatrixXd ObservabilityConstrained(const Eigen::MatrixXd& H, const Eigen::MatrixXd& N) {
+  Eigen::MatrixXd out = H;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(N, Eigen::ComputeThinU);
+  const Eigen::VectorXd& sv = svd.singularValues();
+  for (Eigen::Index k = 0; k < sv.size(); ++k) {
+    if (!(sv(k) > 1e-9 * std::max(1.0, sv(0)))) break;
+    const Eigen::VectorXd q = svd.matrixU().col(k);
+    out -= (out * q) * q.transpose();
+  }
+  return out;
+}
 
 bool MappedLineCovers(const EkfSlam& f, const Eigen::Vector2d& wall, double lo, double hi,
                       double max_angle_rad, const ScenarioOptions& o, int exclude_id) {
@@ -111,19 +138,36 @@ int FuseCoincidentLines(ScenarioBranch& branch, const ScenarioOptions& o) {
     }
     Eigen::MatrixXd G_c(2, static_cast<Eigen::Index>(cols.size()));
     for (std::size_t c = 0; c < cols.size(); ++c) G_c.col(static_cast<Eigen::Index>(c)) = entries[c];
+    if (o.fuse_observability_constrained && f.mode() == JacobianMode::kFej) {
+      // Δ linearised where the two lines differ sees the map's global translation through
+      // n(φ_X) − n(φ_Y); with R ≈ 0 that is near-infinite information along a direction no
+      // measurement can observe (FEJ's rule H·N = 0 broken). N at the first estimates, as
+      // for every other FEJ Jacobian.
+      Eigen::MatrixXd N_c(static_cast<Eigen::Index>(cols.size()), 3);
+      Eigen::Index row = 0;
+      for (const StateBlock* b : {first, second}) {
+        const Eigen::Matrix3d N_b = FeatureGaugeRows(*b, b->first_estimate);
+        for (int k = 0; k < b->dim; ++k) {
+          if (row < N_c.rows() && cols[static_cast<std::size_t>(row)] == b->offset + k) {
+            N_c.row(row++) = N_b.row(k);
+          }
+        }
+      }
+      G_c = ObservabilityConstrained(G_c, N_c);
+    }
     const Eigen::MatrixXd GPG = G_c * f.CovarianceOf(cols) * G_c.transpose();
     const Eigen::MatrixXd projected = 0.5 * (GPG + GPG.transpose());
-    // A perfect constraint, kept regular: a chained corner's direction is the one it
-    // came from exactly, so that part of Δ can have no variance at all.
-    const double sigma = 1e-5;
-    const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * sigma * sigma;
+    // The building's tolerance (a perfect constraint with a tolerance of 0, kept regular: a
+    // chained corner's direction is the one it came from exactly, so that part of Δ can have
+    // no variance at all).
+    const double sigma_r = std::max(1e-5, o.fuse_sigma_m), sigma_phi = std::max(1e-5, o.fuse_sigma_rad);
+    const Eigen::Matrix2d R = Eigen::Vector2d(sigma_r * sigma_r, sigma_phi * sigma_phi).asDiagonal();
     const Eigen::Matrix2d S = projected + R;
     const Eigen::LDLT<Eigen::Matrix2d> ldlt(S);
     if (ldlt.info() != Eigen::Success || (ldlt.vectorD().array() <= 0.0).any()) continue;
     if (delta.dot(ldlt.solve(delta)) > o.merge_wall_chi2) continue;
     Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, f.state_size());
-    H.middleCols(x.block->offset, x.block->dim) += mx.J.leftCols(x.block->dim);
-    H.middleCols(y.block->offset, y.block->dim) -= my.J.leftCols(y.block->dim);
+    for (std::size_t c = 0; c < cols.size(); ++c) H.col(cols[c]) = G_c.col(static_cast<Eigen::Index>(c));
     f.ApplyLinearUpdate(H, -delta, R);  // the blocks (and `lines`) are stale after this
     branch.fused_lines.insert(key);
     return 1;  // the lines moved: look again next scan

@@ -88,6 +88,16 @@ struct ScenarioOptions {
   double duplicate_angle_rad{DegToRad(10.0)};  // a track's wall matching a mapped line
   double duplicate_angle_sigmas{3.0};          // (or within this many of its direction σ)
   double duplicate_offset_m{0.08};             // this closely is not a new wall
+  // Loop closure by line fusion (line_fusion.h: two map lines that are one wall made one by a
+  // constraint). Measured in FuseCoincidentLines' comment.
+  bool fuse_lines{true};
+  // FEJ: the fusion constraint's Jacobian projected so that it sees none of the map's
+  // unobservable motions (line_fusion.h).
+  bool fuse_observability_constrained{true};
+  // The constraint's tolerance (σ of Δ's offset and angle); 0, the default, makes it perfect
+  // (kept regular at 1e-5). line_fusion.h has what 5 mm and 0.25° do.
+  double fuse_sigma_m{0.0};
+  double fuse_sigma_rad{0.0};
 };
 
 }  // namespace irslam::slam::scenario

@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 
 #include "core/angle.h"
@@ -18,6 +19,7 @@
 #include "slam/scenario/branch_merge.h"
 #include "slam/scenario/line_fusion.h"
 #include "slam/scenario/scenario_estimator.h"
+#include "slam/wall_model.h"
 #include "tests/slam/scenario/constructed_scans.h"
 
 namespace irslam::slam::scenario {
@@ -305,8 +307,10 @@ TEST(ScenarioEstimatorTest, AgreeingMapsMergeAndDifferentMapsDoNot) {
 }
 
 // Loop closure on lines: the same wall mapped twice (two features 1 cm apart, each known to
-// 3 cm) is made one — afterwards both have the same line and their difference no variance;
-// a parallel wall 0.5 m away, or one 5 cm away but each known to 5 mm, stays apart.
+// 3 cm) is made one. With the default perfect constraint both then have the same line and
+// their difference no variance; with a tolerance σ the difference is what a linear update on
+// Δr with prior variance v = 2·(3 cm)² leaves: mean Δr·σ²/(v + σ²), variance v·σ²/(v + σ²).
+// A parallel wall 0.5 m away, or one 5 cm away but each known to 5 mm, stays apart.
 TEST(ScenarioEstimatorTest, CoincidentLinesAreFusedAndDistinctOnesAreNot) {
   const EstimatorDef def = MakeDef({0.0, 0.35, 0.0});
   const auto with_walls = [&](double r2, double sigma) {
@@ -319,23 +323,120 @@ TEST(ScenarioEstimatorTest, CoincidentLinesAreFusedAndDistinctOnesAreNot) {
                       Eigen::MatrixXd::Zero(2, filter.state_size()), cov);
     return ScenarioBranch(filter);
   };
-  ScenarioBranch same = with_walls(0.01, 0.03);
-  EXPECT_EQ(FuseCoincidentLines(same, def.scenario), 1);
-  const std::vector<StateBlock>& b = same.filter.blocks();
-  const Eigen::Vector2d w1 = same.filter.mean().segment<2>(b[0].offset);
-  const Eigen::Vector2d w2 = same.filter.mean().segment<2>(b[1].offset);
-  EXPECT_NEAR(w1(0), w2(0), 1e-6);
-  EXPECT_NEAR(w1(0), 0.005, 1e-4);  // equal weights: the mean of the two
-  const double var_diff = same.filter.covariance()(b[0].offset, b[0].offset) +
-                          same.filter.covariance()(b[1].offset, b[1].offset) -
-                          2.0 * same.filter.covariance()(b[0].offset, b[1].offset);
-  EXPECT_LT(var_diff, 1e-8);
-  EXPECT_EQ(FuseCoincidentLines(same, def.scenario), 0);  // once is enough
+  const double v = 2.0 * 0.03 * 0.03;
+  for (const double tolerance_m : {0.0, 0.005}) {
+    SCOPED_TRACE(tolerance_m);
+    ScenarioOptions o = def.scenario;
+    o.fuse_sigma_m = tolerance_m;
+    ScenarioBranch same = with_walls(0.01, 0.03);
+    EXPECT_EQ(FuseCoincidentLines(same, o), 1);
+    const std::vector<StateBlock>& b = same.filter.blocks();
+    const Eigen::Vector2d w1 = same.filter.mean().segment<2>(b[0].offset);
+    const Eigen::Vector2d w2 = same.filter.mean().segment<2>(b[1].offset);
+    const double s2 = tolerance_m * tolerance_m;
+    EXPECT_NEAR(w2(0) - w1(0), 0.01 * s2 / (v + s2), 1e-6);
+    EXPECT_NEAR(0.5 * (w1(0) + w2(0)), 0.005, 1e-9);  // equal weights: about the mean of the two
+    const double var_diff = same.filter.covariance()(b[0].offset, b[0].offset) +
+                            same.filter.covariance()(b[1].offset, b[1].offset) -
+                            2.0 * same.filter.covariance()(b[0].offset, b[1].offset);
+    EXPECT_NEAR(var_diff, v * s2 / (v + s2), 1e-8);
+    EXPECT_EQ(FuseCoincidentLines(same, o), 0);  // once is enough
+  }
+  ASSERT_EQ(def.scenario.fuse_sigma_m, 0.0);  // the default: perfect
 
   ScenarioBranch far = with_walls(0.5, 0.03);
   EXPECT_EQ(FuseCoincidentLines(far, def.scenario), 0);
   ScenarioBranch sure = with_walls(0.05, 0.005);  // 7σ of the difference apart
   EXPECT_EQ(FuseCoincidentLines(sure, def.scenario), 0);
+}
+
+// The gauge rows against geometry: move a wall's line and a corner by a small global
+// translation t and rotation δψ about the origin, recompute their parameters (the wall's
+// anchor stays where it is, as in the filter), and compare the change with N·(t, δψ).
+TEST(ScenarioEstimatorTest, FeatureGaugeRowsAreTheParametersChangeUnderAGlobalMotion) {
+  const double h = 1e-7;
+  const Vec2 anchor{1.5, -0.7};
+  StateBlock wall;
+  wall.kind = StateKind::kWall;
+  wall.dim = 2;
+  wall.anchor = anchor;
+  const double d = 0.3, phi = 0.4;
+  const auto moved_wall = [&](const Eigen::Vector3d& g) {
+    const Vec2 u = UnitVector(phi), n = Perp(u);
+    const Vec2 p0 = anchor + d * n;  // a point of the line
+    const double c = std::cos(g(2)), s = std::sin(g(2));
+    const Vec2 p1{c * p0.x - s * p0.y + g(0), s * p0.x + c * p0.y + g(1)};
+    const double phi1 = phi + g(2);
+    return Eigen::Vector2d(Dot(Perp(UnitVector(phi1)), p1 - anchor), phi1);
+  };
+  StateBlock corner;
+  corner.kind = StateKind::kConcaveCorner;
+  corner.dim = 3;
+  const Eigen::Vector3d c0(2.0, -1.25, 0.7);
+  const auto moved_corner = [&](const Eigen::Vector3d& g) {
+    const double c = std::cos(g(2)), s = std::sin(g(2));
+    return Eigen::Vector3d(c * c0(0) - s * c0(1) + g(0), s * c0(0) + c * c0(1) + g(1), c0(2) + g(2));
+  };
+  const Eigen::Matrix3d N_wall = FeatureGaugeRows(wall, Eigen::Vector3d(d, phi, 0.0));
+  const Eigen::Matrix3d N_corner = FeatureGaugeRows(corner, c0);
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d g = h * Eigen::Vector3d::Unit(k);
+    const Eigen::Vector2d dw = (moved_wall(g) - moved_wall(-g)) / (2 * h);
+    const Eigen::Vector3d dc = (moved_corner(g) - moved_corner(-g)) / (2 * h);
+    EXPECT_NEAR(dw(0), N_wall(0, k), 1e-6) << "wall d, gauge column " << k;
+    EXPECT_NEAR(dw(1), N_wall(1, k), 1e-6) << "wall phi, gauge column " << k;
+    for (int r = 0; r < 3; ++r) EXPECT_NEAR(dc(r), N_corner(r, k), 1e-6) << r << ", " << k;
+  }
+}
+
+// The observability-constrained Jacobian sees no gauge motion, differs from H only along
+// the gauge (H' v = H v for every v orthogonal to N's columns), and keeps H that already
+// sees none; a rank-deficient N (a zero column) is allowed.
+TEST(ScenarioEstimatorTest, ObservabilityConstrainedJacobianDropsOnlyTheGaugePart) {
+  RandomStream rng(7, "oc_jacobian");
+  Eigen::MatrixXd H(2, 5), N(5, 3);
+  for (Eigen::Index i = 0; i < H.size(); ++i) H(i) = rng.Gaussian();
+  for (Eigen::Index i = 0; i < N.size(); ++i) N(i) = rng.Gaussian();
+  N.col(1).setZero();
+  const Eigen::MatrixXd Hc = ObservabilityConstrained(H, N);
+  EXPECT_LT((Hc * N).norm(), 1e-12);
+  Eigen::VectorXd v(5);
+  for (int i = 0; i < 5; ++i) v(i) = rng.Gaussian();
+  // N has rank 2: its column space is spanned by N's columns 0 and 2.
+  Eigen::MatrixXd span(5, 2);
+  span << N.col(0), N.col(2);
+  const Eigen::MatrixXd P = span * (span.transpose() * span).inverse() * span.transpose();
+  const Eigen::VectorXd v_perp = v - P * v;
+  EXPECT_LT((Hc * v_perp - H * v_perp).norm(), 1e-12);
+  EXPECT_GT((Hc - H).norm(), 1e-3);  // it did change H
+  const Eigen::MatrixXd H_free = H * (Eigen::MatrixXd::Identity(5, 5) - P);
+  EXPECT_LT((ObservabilityConstrained(H_free, N) - H_free).norm(), 1e-12);
+}
+
+// With FEJ the constrained fusion still makes two non-parallel copies of one wall (1 cm and
+// 1.1° apart) one line, to within what dropping the gauge part of its Jacobian leaves.
+TEST(ScenarioEstimatorTest, ObservabilityConstrainedFusionStillMakesTheLinesOne) {
+  const EstimatorDef def = MakeDef({0.0, 0.35, 0.0});
+  EkfSlam filter(def.robot, def.odometry, JacobianMode::kFej, def.start,
+                 Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal());
+  const Eigen::Matrix2d cov = Eigen::Vector2d(0.03 * 0.03, 0.03 * 0.03).asDiagonal();
+  filter.AddFeature(StateKind::kWall, Eigen::Vector2d(0.0, 0.0),
+                    Eigen::MatrixXd::Zero(2, filter.state_size()), cov, Vec2{0.5, 0.0});
+  filter.AddFeature(StateKind::kWall, Eigen::Vector2d(0.01, 0.02),
+                    Eigen::MatrixXd::Zero(2, filter.state_size()), cov, Vec2{1.5, 0.0});
+  ScenarioBranch branch(filter);
+  ASSERT_TRUE(def.scenario.fuse_observability_constrained);
+  const auto gap = [&] {
+    const std::vector<StateBlock>& b = branch.filter.blocks();
+    Eigen::Vector2d l1 = WallAboutOrigin(branch.filter.mean().segment<2>(b[0].offset), b[0].anchor);
+    Eigen::Vector2d l2 = WallAboutOrigin(branch.filter.mean().segment<2>(b[1].offset), b[1].anchor);
+    return Eigen::Vector2d(l1(0) - l2(0), WrapAngle(l1(1) - l2(1)));
+  };
+  const Eigen::Vector2d before = gap();
+  EXPECT_EQ(FuseCoincidentLines(branch, def.scenario), 1);
+  const Eigen::Vector2d after = gap();
+  EXPECT_LT(std::abs(after(0)), 0.1 * std::abs(before(0)));
+  EXPECT_LT(std::abs(after(1)), 0.1 * std::abs(before(1)));
 }
 
 TEST(ScenarioEstimatorTest, MergingKeepsOneBranchOnAPlainWall) {
