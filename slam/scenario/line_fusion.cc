@@ -157,9 +157,9 @@ int FuseCoincidentLines(ScenarioBranch& branch, const ScenarioOptions& o) {
     }
     const Eigen::MatrixXd GPG = G_c * f.CovarianceOf(cols) * G_c.transpose();
     const Eigen::MatrixXd projected = 0.5 * (GPG + GPG.transpose());
-    // The building's tolerance (a perfect constraint with a tolerance of 0, kept regular: a
-    // chained corner's direction is the one it came from exactly, so that part of Δ can have
-    // no variance at all).
+    // R: the constraint's tolerance (fuse_sigma_m, fuse_sigma_rad). 0 makes it perfect, kept
+    // regular: a chained corner's direction is the one it came from exactly, so that part of
+    // Δ can have no variance at all.
     const double sigma_r = std::max(1e-5, o.fuse_sigma_m), sigma_phi = std::max(1e-5, o.fuse_sigma_rad);
     const Eigen::Matrix2d R = Eigen::Vector2d(sigma_r * sigma_r, sigma_phi * sigma_phi).asDiagonal();
     const Eigen::Matrix2d S = projected + R;
