@@ -99,14 +99,14 @@ void WriteSweep(const fs::path& dir, const McShard& shard, bool report, bool plo
                 const std::string& python, bool quiet, int threads) {
   std::optional<PlotProcesses> plotters;
   const bool overlap = threads >= 2;
-  if (report && plots && overlap) plotters.emplace(dir, python, threads);
+  if (report && plots && overlap) plotters.emplace(dir, python, threads, shard.sweep.estimators);
   std::future<void> shard_files =
       std::async(overlap ? std::launch::async : std::launch::deferred, [&] { WriteShard(dir, shard); });
   if (report) WriteReport(dir, shard);
   shard_files.get();
   if (!report) return;
   if (plots) {
-    if (!plotters) plotters.emplace(dir, python, threads);
+    if (!plotters) plotters.emplace(dir, python, threads, shard.sweep.estimators);
     plotters->Draw();
   }
   if (!quiet) std::printf("%s", ReportLines(shard).c_str());

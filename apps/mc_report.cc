@@ -648,14 +648,37 @@ std::string FindPlotPython() {
                    "; or pass --no-plots");
 }
 
-PlotProcesses::PlotProcesses(const fs::path& dir, const std::string& python, int processes)
+std::vector<std::string> PlotGroups(const std::vector<std::string>& estimators, int processes) {
+  if (processes < 2 || estimators.empty()) return {"anees,errors,ate"};
+  struct Job {
+    std::string name;
+    double seconds;
+  };
+  std::vector<Job> jobs;
+  for (const std::string& e : estimators) jobs.push_back({"errors=" + e, 0.30});
+  jobs.push_back({"anees", 0.26});
+  jobs.push_back({"ate", 0.11});
+  // Stable: equal times keep their order, so the groups do not depend on anything else.
+  std::stable_sort(jobs.begin(), jobs.end(),
+                   [](const Job& a, const Job& b) { return a.seconds > b.seconds; });
+  const std::size_t count = std::min<std::size_t>(static_cast<std::size_t>(processes), jobs.size());
+  std::vector<std::string> groups(count);
+  std::vector<double> load(count, 0.0);
+  for (const Job& job : jobs) {
+    const std::size_t g = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+    groups[g] += (groups[g].empty() ? "" : ",") + job.name;
+    load[g] += job.seconds;
+  }
+  return groups;
+}
+
+PlotProcesses::PlotProcesses(const fs::path& dir, const std::string& python, int processes,
+                             const std::vector<std::string>& estimators)
     : python_(python) {
   // `python -c SCRIPT --wait-for-go DIR PLOTS`: no shell, so nothing in the directory name is
   // interpreted. Each child's standard input is the read end of its own pipe; both ends are
   // close-on-exec here, so no child holds another's write end open.
-  std::vector<std::string> groups = {"anees,errors,ate"};
-  if (processes >= 2) groups = {"errors", "anees,ate"};  // about equal halves
-  for (const std::string& plots : groups) {
+  for (const std::string& plots : PlotGroups(estimators, processes)) {
     const SpawnResult r = SpawnWithStdinPipe(
         {python, "-c", kMcPlotsScript, "--wait-for-go", dir.string(), plots}, ChildOptions{});
     if (r.failure == SpawnResult::Failure::kPipe) {
@@ -701,8 +724,9 @@ void PlotProcesses::Draw() {
   }
 }
 
-void WritePlots(const fs::path& dir, const std::string& python, int processes) {
-  PlotProcesses(dir, python, processes).Draw();
+void WritePlots(const fs::path& dir, const std::string& python, int processes,
+                const std::vector<std::string>& estimators) {
+  PlotProcesses(dir, python, processes, estimators).Draw();
 }
 
 }  // namespace irslam::app

@@ -91,9 +91,17 @@ std::string ReportLines(const McShard& sweep);
 // them and throws when one failed. Destroyed without Draw(), they leave without drawing.
 // With `processes` ≥ 2 the plots are split between two Python processes that run at once
 // (the same bytes: each figure is drawn on its own): the plots are the serial end of a sweep.
+// The plots of a sweep split into `processes` groups of about equal drawing time, each a
+// PLOTS argument of scripts/mc_plots.py: one errors figure per estimator ("errors=fej") and
+// the ANEES and ATE plots, longest first onto the group with the least so far (measured on
+// the rectangle, 20 runs × 300 s: an errors figure 0.30 s, ANEES 0.26 s, ATE 0.11 s).
+// One group (everything) when `processes` < 2 or no estimator is named.
+std::vector<std::string> PlotGroups(const std::vector<std::string>& estimators, int processes);
+
 class PlotProcesses {
  public:
-  PlotProcesses(const std::filesystem::path& dir, const std::string& python, int processes);
+  PlotProcesses(const std::filesystem::path& dir, const std::string& python, int processes,
+                const std::vector<std::string>& estimators = {});
   ~PlotProcesses();
   PlotProcesses(const PlotProcesses&) = delete;
   PlotProcesses& operator=(const PlotProcesses&) = delete;
@@ -106,7 +114,8 @@ class PlotProcesses {
   std::vector<Child> children_;  // stdin_fd: where "go" is written; −1 once closed
 };
 // PlotProcesses(dir, python, processes).Draw(), for CSVs that are already complete.
-void WritePlots(const std::filesystem::path& dir, const std::string& python, int processes = 1);
+void WritePlots(const std::filesystem::path& dir, const std::string& python, int processes = 1,
+                const std::vector<std::string>& estimators = {});
 // The Python interpreter that has matplotlib: $IRSLAM_PYTHON, else /usr/bin/python3 (Debian's,
 // where python3-matplotlib installs), else python3 on PATH. Throws UsageError saying
 // how to get it (or to pass --no-plots) when none has it. The check finds the package

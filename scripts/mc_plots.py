@@ -3,8 +3,9 @@
 
     python3 scripts/mc_plots.py OUT_DIR [PLOTS]   # OUT_DIR of irslam mc or irslam mc-merge
 
-PLOTS: a comma-separated subset of anees,errors,ate (default: all; irslam mc draws them in two
-processes at once when it has two threads or more). With --wait-for-go first, the script
+PLOTS: a comma-separated subset of anees,errors,ate (default: all); errors=EST draws only
+estimator EST's errors figure (irslam mc splits the figures so over two processes when it has
+two threads or more). With --wait-for-go first, the script
 imports matplotlib and then waits until standard input says "go" (and leaves without drawing
 when it closes without): irslam mc starts it while it still writes the CSVs, so that Python's
 start-up overlaps the writing.
@@ -193,16 +194,25 @@ def main():
         sys.exit("usage: mc_plots.py [--wait-for-go] OUT_DIR [PLOTS]")
     out_dir = args[0]
     names = args[1].split(",") if len(args) == 2 else ["anees", "errors", "ate"]
-    unknown = [n for n in names if n not in PLOTS]
+    unknown = [n for n in names if n.split("=", 1)[0] not in PLOTS or
+               ("=" in n and not n.startswith("errors="))]
     if unknown:
-        sys.exit("mc_plots.py: unknown plot %s, expected some of anees,errors,ate" % unknown[0])
+        sys.exit("mc_plots.py: unknown plot %s, expected some of anees,errors,errors=EST,ate"
+                 % unknown[0])
     if wait and sys.stdin.buffer.read() != b"go\n":
         return  # irslam gave up before its CSVs were complete: nothing to draw
     with open(os.path.join(out_dir, "summary.json")) as f:
         summary = json.load(f)
     for name in names:
+        name, _, estimator = name.partition("=")
         plot, csv_name, read = PLOTS[name]
-        plot(out_dir, summary, read(os.path.join(out_dir, csv_name)))
+        data = read(os.path.join(out_dir, csv_name))
+        if estimator:
+            if estimator not in data:
+                sys.exit("mc_plots.py: %s has no estimator %s (it has %s)"
+                         % (csv_name, estimator, ",".join(data)))
+            data = {estimator: data[estimator]}
+        plot(out_dir, summary, data)
 
 
 if __name__ == "__main__":

@@ -86,6 +86,25 @@ TEST(McReportTest, ReportOfTheSweepInMemoryIsTheReportOfItsFilesReadBack) {
 
 // A run whose metrics have an empty text keeps no cell for it: runs.csv writes "" for both,
 // so the row read back is the same row.
+// The plot groups by hand from the per-figure times (errors 0.30 s, ANEES 0.26 s, ATE 0.11 s),
+// longest first onto the lighter group: one estimator {errors} 0.30, {ANEES, ATE} 0.37; two
+// errors fej → A, errors ekf → B, ANEES → A (0.56), ATE → B (0.41). Every figure is drawn
+// exactly once, whatever the count.
+TEST(McReportTest, PlotGroupsBalanceTheFiguresOverTheProcesses) {
+  EXPECT_EQ(PlotGroups({"fej"}, 1), std::vector<std::string>{"anees,errors,ate"});
+  EXPECT_EQ(PlotGroups({}, 2), std::vector<std::string>{"anees,errors,ate"});
+  EXPECT_EQ(PlotGroups({"fej"}, 2), (std::vector<std::string>{"errors=fej", "anees,ate"}));
+  EXPECT_EQ(PlotGroups({"fej", "ekf"}, 2),
+            (std::vector<std::string>{"errors=fej,anees", "errors=ekf,ate"}));
+  const std::vector<std::string> four = PlotGroups({"fej", "ekf", "none"}, 8);
+  ASSERT_EQ(four.size(), 5u);  // no more groups than figures
+  std::string all;
+  for (const std::string& g : four) all += g + ",";
+  for (const char* figure : {"errors=fej,", "errors=ekf,", "errors=none,", "anees,", "ate,"}) {
+    EXPECT_NE(all.find(figure), std::string::npos) << figure;
+  }
+}
+
 TEST(McReportTest, EmptyTextsLeaveNoCell) {
   RunMetrics m;
   m.seed = 3;
