@@ -20,6 +20,8 @@ Eigen::Matrix3d FeatureGaugeRows(const StateBlock& b, const Eigen::Vector3d& par
     const Vec2 u = UnitVector(params(1)), n = Perp(u);
     N.row(0) << n.x, n.y, Dot(u, b.anchor);
     N.row(1) << 0.0, 0.0, 1.0;
+  } else if (b.kind == StateKind::kAxis) {
+    N.row(0) << 0.0, 0.0, 1.0;
   } else {
     N.row(0) << 1.0, 0.0, -params(1);
     N.row(1) << 0.0, 1.0, params(0);
@@ -122,37 +124,35 @@ int FuseCoincidentLines(ScenarioBranch& branch, const ScenarioOptions& o) {
     // columns in ascending order, the same products), without the 2 × n matrix.
     const StateBlock* first = x.block->offset < y.block->offset ? x.block : y.block;
     const StateBlock* second = first == x.block ? y.block : x.block;
+    // With each non-zero column, its entry's row of the nullspace N at the first estimate.
     std::vector<int> cols;
     std::vector<Eigen::Vector2d> entries;
+    std::vector<Eigen::RowVector3d> gauge;
     for (const StateBlock* b : {first, second}) {
       const bool is_x = b == x.block;
       const Eigen::Matrix<double, 2, 3>& J = is_x ? mx.J : my.J;
+      const Eigen::Matrix3d N_b = FeatureGaugeRows(*b, b->first_estimate);
       for (int k = 0; k < b->dim; ++k) {
         const Eigen::Vector2d h = is_x ? Eigen::Vector2d(0.0 + J(0, k), 0.0 + J(1, k))
                                        : Eigen::Vector2d(0.0 - J(0, k), 0.0 - J(1, k));
         if ((h.array() != 0.0).any()) {
           cols.push_back(b->offset + k);
           entries.push_back(h);
+          gauge.push_back(N_b.row(k));
         }
       }
     }
-    Eigen::MatrixXd G_c(2, static_cast<Eigen::Index>(cols.size()));
-    for (std::size_t c = 0; c < cols.size(); ++c) G_c.col(static_cast<Eigen::Index>(c)) = entries[c];
+    const auto used = static_cast<Eigen::Index>(cols.size());
+    Eigen::MatrixXd G_c(2, used), N_c(used, 3);
+    for (Eigen::Index c = 0; c < used; ++c) {
+      G_c.col(c) = entries[static_cast<std::size_t>(c)];
+      N_c.row(c) = gauge[static_cast<std::size_t>(c)];
+    }
     if (o.fuse_observability_constrained && f.mode() == JacobianMode::kFej) {
       // Δ linearised where the two lines differ sees the map's global translation through
       // n(φ_X) − n(φ_Y); with R ≈ 0 that is near-infinite information along a direction no
       // measurement can observe (FEJ's rule H·N = 0 broken). N at the first estimates, as
       // for every other FEJ Jacobian.
-      Eigen::MatrixXd N_c(static_cast<Eigen::Index>(cols.size()), 3);
-      Eigen::Index row = 0;
-      for (const StateBlock* b : {first, second}) {
-        const Eigen::Matrix3d N_b = FeatureGaugeRows(*b, b->first_estimate);
-        for (int k = 0; k < b->dim; ++k) {
-          if (row < N_c.rows() && cols[static_cast<std::size_t>(row)] == b->offset + k) {
-            N_c.row(row++) = N_b.row(k);
-          }
-        }
-      }
       G_c = ObservabilityConstrained(G_c, N_c);
     }
     const Eigen::MatrixXd GPG = G_c * f.CovarianceOf(cols) * G_c.transpose();

@@ -57,7 +57,8 @@ int FuseCoincidentLines(ScenarioBranch& branch, const ScenarioOptions& options);
 // translation t and a rotation δψ about the origin — at `params` (wall_model.h, SPEC §5.4):
 // the rows of the nullspace N for the block's entries, columns (t_x, t_y, δψ).
 //   wall (d, φ) about anchor a:  δd = n(φ)·t + (u(φ)·a) δψ,  δφ = δψ
-//   corner (x, y, φ):            δx = t_x − y δψ,  δy = t_y + x δψ,  δφ = δψ
+//   corner or pose clone (x, y, φ): δx = t_x − y δψ,  δy = t_y + x δψ,  δφ = δψ
+//   axis α:                      δα = δψ
 // (rows beyond the block's dim are zero).
 Eigen::Matrix3d FeatureGaugeRows(const StateBlock& block, const Eigen::Vector3d& params);
 

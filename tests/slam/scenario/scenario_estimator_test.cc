@@ -387,6 +387,12 @@ TEST(ScenarioEstimatorTest, FeatureGaugeRowsAreTheParametersChangeUnderAGlobalMo
     EXPECT_NEAR(dw(1), N_wall(1, k), 1e-6) << "wall phi, gauge column " << k;
     for (int r = 0; r < 3; ++r) EXPECT_NEAR(dc(r), N_corner(r, k), 1e-6) << r << ", " << k;
   }
+  // An axis direction only turns with the map.
+  StateBlock axis;
+  axis.kind = StateKind::kAxis;
+  axis.dim = 1;
+  EXPECT_EQ(FeatureGaugeRows(axis, Eigen::Vector3d(0.3, 0.0, 0.0)).row(0),
+            Eigen::RowVector3d(0.0, 0.0, 1.0));
 }
 
 // The observability-constrained Jacobian sees no gauge motion, differs from H only along
