@@ -84,20 +84,22 @@ void WriteReport(const std::filesystem::path& dir, const McShard& sweep);
 // One line per estimator for the terminal.
 std::string ReportLines(const McShard& sweep);
 
+// The plots of a sweep split into `processes` groups of about equal drawing time, each a
+// PLOTS argument of scripts/mc_plots.py: one errors figure per estimator ("errors=fej") and
+// the ANEES and ATE plots, longest first onto the group with the least so far (measured on
+// the rectangle, 20 runs × 300 s: an errors figure 0.30 s, ANEES 0.26 s, ATE 0.11 s); no
+// more groups than figures. One group (everything) when `processes` < 2 or no estimator is
+// named.
+std::vector<std::string> PlotGroups(const std::vector<std::string>& estimators, int processes);
+
 // The processes that draw anees.png, errors_<estimator>.png and ate_boxplot.png from the
 // report's CSVs with matplotlib (scripts/mc_plots.py, built into the program; `python` from
 // FindPlotPython). They start at once and import matplotlib (about 0.6 s each) while the
 // caller writes the CSVs, then wait: Draw() tells them the files are complete, waits for
 // them and throws when one failed. Destroyed without Draw(), they leave without drawing.
-// With `processes` ≥ 2 the plots are split between two Python processes that run at once
-// (the same bytes: each figure is drawn on its own): the plots are the serial end of a sweep.
-// The plots of a sweep split into `processes` groups of about equal drawing time, each a
-// PLOTS argument of scripts/mc_plots.py: one errors figure per estimator ("errors=fej") and
-// the ANEES and ATE plots, longest first onto the group with the least so far (measured on
-// the rectangle, 20 runs × 300 s: an errors figure 0.30 s, ANEES 0.26 s, ATE 0.11 s).
-// One group (everything) when `processes` < 2 or no estimator is named.
-std::vector<std::string> PlotGroups(const std::vector<std::string>& estimators, int processes);
-
+// With `processes` ≥ 2 the plots are split into PlotGroups, one Python process each, that
+// run at once (the same bytes: each figure is drawn on its own): the plots are the serial end
+// of a sweep.
 class PlotProcesses {
  public:
   PlotProcesses(const std::filesystem::path& dir, const std::string& python, int processes,

@@ -194,8 +194,9 @@ def main():
         sys.exit("usage: mc_plots.py [--wait-for-go] OUT_DIR [PLOTS]")
     out_dir = args[0]
     names = args[1].split(",") if len(args) == 2 else ["anees", "errors", "ate"]
-    unknown = [n for n in names if n.split("=", 1)[0] not in PLOTS or
-               ("=" in n and not n.startswith("errors="))]
+    plots = [n.partition("=")[::2] for n in names]  # (plot, estimator or "")
+    unknown = [n for n, (plot, estimator) in zip(names, plots)
+               if plot not in PLOTS or (estimator and plot != "errors")]
     if unknown:
         sys.exit("mc_plots.py: unknown plot %s, expected some of anees,errors,errors=EST,ate"
                  % unknown[0])
@@ -203,8 +204,7 @@ def main():
         return  # irslam gave up before its CSVs were complete: nothing to draw
     with open(os.path.join(out_dir, "summary.json")) as f:
         summary = json.load(f)
-    for name in names:
-        name, _, estimator = name.partition("=")
+    for name, estimator in plots:
         plot, csv_name, read = PLOTS[name]
         data = read(os.path.join(out_dir, csv_name))
         if estimator:
