@@ -9,7 +9,7 @@ namespace irslam::app {
 namespace {
 
 // Parses an enumeration from its names at the border: the option's value becomes the
-// enumerator, a wrong name gets "--estimator: expected one of none, ekf, fej, got \"kalman\"".
+// enumerator, a wrong name gets "--estimator: expected one of none, ekf, fej, oc, got \"kalman\"".
 template <typename Enum>
 CLI::Validator Names(std::vector<std::pair<std::string, Enum>> names) {
   std::string list;
@@ -76,12 +76,14 @@ void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
       ->check(NumberIn(kSpeedBounds))->capture_default_str();
   // Typed at the border: the names map to the enumerations, the message lists the valid ones.
   Bind(sub, o, "--estimator", [](RunConfig& c) -> EstimatorKind& { return c.estimator; },
-       "none | ekf | fej (default none)")
-      ->transform(Names<EstimatorKind>(
-          {{"none", EstimatorKind::kNone}, {"ekf", EstimatorKind::kEkf}, {"fej", EstimatorKind::kFej}}));
+       "none | ekf | fej | oc (default none; oc: observability-constrained EKF)")
+      ->transform(Names<EstimatorKind>({{"none", EstimatorKind::kNone},
+                                        {"ekf", EstimatorKind::kEkf},
+                                        {"fej", EstimatorKind::kFej},
+                                        {"oc", EstimatorKind::kOc}}));
   o.association_option =
       Bind(sub, o, "--association", [](RunConfig& c) -> AssociationKind& { return c.association; },
-           "oracle | scenario (default oracle; needs --estimator ekf or fej)")
+           "oracle | scenario (default oracle; needs --estimator ekf, fej or oc)")
           ->transform(Names<AssociationKind>(
               {{"oracle", AssociationKind::kOracle}, {"scenario", AssociationKind::kScenario}}));
   Bind(sub, o, "--wheel-tolerance", [](RunConfig& c) -> double& { return c.wheel_radius_tolerance_rel; },
@@ -158,8 +160,8 @@ void RegisterCommands(CLI::App& cli, CommandSet& c) {
   mc->add_option("--runs", c.mc.runs, "Number of seeds (seed, seed+1, …)")
       ->transform(IntegerIn(kRunsBounds))->capture_default_str();
   CLI::Option* estimators = mc->add_option("--estimators", c.mc.estimators,
-                                            "Estimators to compare, each over the same seeds (none, ekf, fej)")
-      ->check(CLI::IsMember({"ekf", "fej", "none"}))->delimiter(',')->capture_default_str();
+                                            "Estimators to compare, each over the same seeds (none, ekf, fej, oc)")
+      ->check(CLI::IsMember({"ekf", "fej", "oc", "none"}))->delimiter(',')->capture_default_str();
   mc->add_option("--threads", c.mc.threads, "Worker threads (0 = all cores)")
       ->transform(IntegerIn(kThreadsBounds))->capture_default_str();
   mc->add_option("--shard", c.mc.shard,

@@ -42,13 +42,13 @@ std::vector<std::string> ResolveEstimators(const McOptions& o, const RunConfig& 
   }
   const std::vector<std::string> list =
       o.estimator_given ? std::vector<std::string>{std::string(Name(o.run.config.estimator))} : o.estimators;
-  if (list.empty()) throw UsageError("mc: --estimators: expected at least one of none, ekf, fej");
+  if (list.empty()) throw UsageError("mc: --estimators: expected at least one of none, ekf, fej, oc");
   std::set<std::string> seen;
   for (const std::string& e : list) {
     if (!seen.insert(e).second) throw UsageError("mc: --estimators: " + e + " is listed twice");
   }
   if (base.association == AssociationKind::kScenario && seen == std::set<std::string>{"none"}) {
-    throw UsageError("mc: --association scenario needs an estimator that associates (ekf or fej); "
+    throw UsageError("mc: --association scenario needs an estimator that associates (ekf, fej or oc); "
                      "--estimators is only 'none' (dead reckoning)");
   }
   return list;

@@ -277,7 +277,7 @@ std::string InOutDir(const std::string& path, const std::string& out_dir) {
 int RunCommand(const RunOptions& options) {
   const ResolvedRun run = ResolveRun(options);
   if (run.config.association == AssociationKind::kScenario && run.config.estimator == EstimatorKind::kNone) {
-    throw UsageError("run: --association scenario needs --estimator ekf or fej (dead reckoning associates nothing)");
+    throw UsageError("run: --association scenario needs --estimator ekf, fej or oc (dead reckoning associates nothing)");
   }
   RunOptions o = options;
   o.png_path = InOutDir(options.png_path, options.out_dir);

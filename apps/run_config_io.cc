@@ -135,7 +135,7 @@ const std::vector<Field>& Schema() {
                      throw BadValue{e.expected, e.at, e.got};
                    }
                  }});
-    f.push_back(Choice("estimator.kind", {"none", "ekf", "fej"},
+    f.push_back(Choice("estimator.kind", {"none", "ekf", "fej", "oc"},
                        [](const RunConfig& c) { return Name(c.estimator); },
                        [](RunConfig& c, const std::string& n) { c.estimator = ParseEstimatorKind(n); }));
     f.push_back(Choice("estimator.association", {"oracle", "scenario"},

@@ -35,7 +35,7 @@ inline constexpr std::size_t kMaxConfigBytes = 8u << 20;  // a script of 100 000
 inline constexpr int kMaxConfigDepth = 16;
 
 // Reads config.json text; `where` names the file in messages. Throws UsageError:
-//   "out/run/config.json: /estimator/kind: expected one of none, ekf, fej, got \"kalman\""
+//   "out/run/config.json: /estimator/kind: expected one of none, ekf, fej, oc, got \"kalman\""
 // Also refused: more than kMaxConfigBytes or kMaxConfigDepth, a key given twice in an object.
 RunConfigFile RunConfigFromJson(const std::string& text, const std::string& where);
 // The same from the file at `path` (read up to the size limit).

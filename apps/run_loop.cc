@@ -38,6 +38,7 @@ std::string_view Name(EstimatorKind kind) {
     case EstimatorKind::kNone: return "none";
     case EstimatorKind::kEkf: return "ekf";
     case EstimatorKind::kFej: return "fej";
+    case EstimatorKind::kOc: return "oc";
   }
   return "?";
 }
@@ -47,11 +48,12 @@ std::string_view Name(AssociationKind kind) {
 }
 
 EstimatorKind ParseEstimatorKind(std::string_view name) {
-  for (EstimatorKind k : {EstimatorKind::kNone, EstimatorKind::kEkf, EstimatorKind::kFej}) {
+  for (EstimatorKind k :
+       {EstimatorKind::kNone, EstimatorKind::kEkf, EstimatorKind::kFej, EstimatorKind::kOc}) {
     if (name == Name(k)) return k;
   }
   throw std::invalid_argument("estimator \"" + std::string(name) +
-                              "\": expected one of none, ekf, fej");
+                              "\": expected one of none, ekf, fej, oc");
 }
 
 AssociationKind ParseAssociationKind(std::string_view name) {
@@ -64,8 +66,9 @@ AssociationKind ParseAssociationKind(std::string_view name) {
 
 slam::EstimatorDef MakeEstimatorDef(const worlds::World& world, const RunConfig& config) {
   slam::EstimatorDef def;
-  def.jacobians = config.estimator == EstimatorKind::kEkf ? slam::JacobianMode::kStandard
-                                                          : slam::JacobianMode::kFej;
+  def.jacobians = config.estimator == EstimatorKind::kEkf  ? slam::JacobianMode::kStandard
+                  : config.estimator == EstimatorKind::kOc ? slam::JacobianMode::kObservabilityConstrained
+                                                           : slam::JacobianMode::kFej;
   def.robot.wheel_radius_m = world.robot.wheel_radius_m;
   def.robot.wheel_base_m = world.robot.wheel_base_m * config.wheel_base_scale;
   def.robot.counts_per_rev = world.robot.encoder_counts_per_rev;

@@ -57,7 +57,7 @@ inline constexpr slam::OdometryNoise kCalibratedWhiteOdometryNoise{0.0212, 0.000
 inline constexpr double kCalibratedWheelBaseScale = 1.00057;
 
 // Which estimator runs beside dead reckoning, and how it associates beams with features.
-enum class EstimatorKind { kNone, kEkf, kFej };  // "none" | "ekf" | "fej"
+enum class EstimatorKind { kNone, kEkf, kFej, kOc };  // "none" | "ekf" | "fej" | "oc"
 enum class AssociationKind { kOracle, kScenario };  // "oracle" | "scenario"
 
 std::string_view Name(EstimatorKind kind);

@@ -8,6 +8,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <Eigen/SVD>
 
 #include "core/angle.h"
 #include "slam/motion_model.h"
@@ -19,8 +20,18 @@ namespace irslam::slam {
 JacobianMode ParseJacobianMode(std::string_view name) {
   if (name == "standard" || name == "ekf") return JacobianMode::kStandard;
   if (name == "fej") return JacobianMode::kFej;
-  throw std::invalid_argument("jacobians: expected \"standard\" or \"fej\", got \"" +
+  if (name == "oc") return JacobianMode::kObservabilityConstrained;
+  throw std::invalid_argument("jacobians: expected \"standard\", \"fej\" or \"oc\", got \"" +
                               std::string(name) + "\"");
+}
+
+std::string_view EstimatorName(JacobianMode mode) {
+  switch (mode) {
+    case JacobianMode::kStandard: return "ekf";
+    case JacobianMode::kFej: return "fej";
+    case JacobianMode::kObservabilityConstrained: return "oc";
+  }
+  return "?";
 }
 
 EkfSlam::EkfSlam(RobotModel robot, OdometryNoise odometry, JacobianMode mode, Pose2 start,
@@ -47,6 +58,12 @@ EkfSlam::EkfSlam(RobotModel robot, OdometryNoise odometry, JacobianMode mode, Po
     P_(3, 3) = v;
     P_(4, 4) = v;
   }
+  N_ = Eigen::MatrixXd::Zero(robot_dim_, 3);
+  N_(0, 0) = 1.0;
+  N_(1, 1) = 1.0;
+  N_(0, 2) = -x_(1);
+  N_(1, 2) = x_(0);
+  N_(2, 2) = 1.0;
   if (compressed()) {
     const CompressedOptions& c = options_.compressed;
     // Any positive radii give the same estimate (enter ≤ active ≤ leave keeps global
@@ -125,6 +142,7 @@ void EkfSlam::Predict(double counts_left, double counts_right,
     }
   }
   if (compressed() && passive_) Phi_.topRows(r) = (F_r * Phi_.topRows(r)).eval();
+  if (mode_ == JacobianMode::kObservabilityConstrained) N_.topRows(r) = (F_r * N_.topRows(r)).eval();
   x_.head<3>() = predicted;
   pose_prior_ = predicted;
   last_F_ = F;
@@ -267,6 +285,22 @@ BeamObservation EkfSlam::PredictBeam(const BeamStart& start, double range_m) con
   } else {
     obs.H_pose = latest.H_pose;
     obs.H_feature = latest.H_feature;
+  }
+  if (mode_ == JacobianMode::kObservabilityConstrained) {
+    // h ← h − (h N_s)(N_sᵀ N_s)⁻¹ N_sᵀ on the pose and the feature's entries (N_s has rank 3
+    // from the pose rows alone).
+    const int d = block.dim;
+    Eigen::Matrix<double, 6, 3> Ns = Eigen::Matrix<double, 6, 3>::Zero();
+    Ns.topRows<3>() = N_.topRows<3>();
+    Ns.middleRows(3, d) = N_.middleRows(block.offset, d);
+    Eigen::Matrix<double, 1, 6> h = Eigen::Matrix<double, 1, 6>::Zero();
+    h.head<3>() = obs.H_pose;
+    h.segment(3, d) = obs.H_feature.head(d);
+    const Eigen::Matrix3d A = Ns.transpose() * Ns;
+    const Eigen::RowVector3d c = h * Ns;
+    h -= A.ldlt().solve(c.transpose()).transpose() * Ns.transpose();
+    obs.H_pose = h.head<3>();
+    obs.H_feature.head(d) = h.segment(3, d);
   }
   return obs;
 }
@@ -425,9 +459,25 @@ void EkfSlam::ApplyUpdate(std::span<const BeamObservation> beams) {
   JosephUpdate(M, S, nu);
 }
 
-void EkfSlam::ApplyLinearUpdate(const Eigen::MatrixXd& H, const Eigen::VectorXd& nu,
+void EkfSlam::ApplyLinearUpdate(const Eigen::MatrixXd& H_given, const Eigen::VectorXd& nu,
                                 const Eigen::MatrixXd& R) {
-  assert(H.cols() == state_size() && H.rows() == nu.size() && R.rows() == nu.size());
+  assert(H_given.cols() == state_size() && H_given.rows() == nu.size() && R.rows() == nu.size());
+  Eigen::MatrixXd H = H_given;
+  if (mode_ == JacobianMode::kObservabilityConstrained) {
+    std::vector<int> support;
+    for (int j = 0; j < state_size(); ++j) {
+      if ((H.col(j).array() != 0.0).any()) support.push_back(j);
+    }
+    const Eigen::MatrixXd Ns = N_(support, Eigen::all);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ns, Eigen::ComputeThinU);
+    const Eigen::VectorXd& sv = svd.singularValues();
+    int rank = 0;
+    while (rank < sv.size() && sv(rank) > 1e-9 * std::max(1.0, sv(0))) ++rank;
+    const Eigen::MatrixXd U = svd.matrixU().leftCols(rank);
+    Eigen::MatrixXd Hs = H(Eigen::all, support);
+    Hs -= (Hs * U) * U.transpose();
+    H(Eigen::all, support) = Hs;
+  }
   if (compressed()) {
     std::vector<char> need(state_size(), 0);
     for (int j = 0; j < state_size(); ++j) need[j] = (H.col(j).array() != 0.0).any();
@@ -583,6 +633,12 @@ int EkfSlam::AddFeature(StateKind kind, const Eigen::VectorXd& value,
   block.anchor = kind == StateKind::kWall ? anchor : Vec2{};
   block.first_estimate.head(dim) = value;
   blocks_.push_back(block);
+  if (mode_ == JacobianMode::kObservabilityConstrained) {
+    Eigen::MatrixXd N(n + dim, 3);
+    N.topRows(n) = N_;
+    N.bottomRows(dim) = G_x * N_;
+    N_ = std::move(N);
+  }
   WrapAngles();
   blocks_.back().first_estimate.head(dim) = x_.segment(n, dim);
   return block.id;
@@ -630,6 +686,7 @@ void EkfSlam::RemoveState(int id) {
     x_ = x_(keep).eval();
     P_ = P_(keep, keep).eval();
   }
+  if (mode_ == JacobianMode::kObservabilityConstrained) N_ = N_(keep, Eigen::all).eval();
   Changed();
   blocks_.erase(it);
   for (StateBlock& b : blocks_) {

@@ -18,6 +18,19 @@
 // x̂_{k|k−1} and each feature's first estimate. Means, residuals and F_u always use the
 // latest estimate.
 //
+// "oc" (observability-constrained; the rule of Huang, Mourikis & Roumeliotis 2010, H N = 0
+// and Φ N_k = N_{k+1}, met with the latest estimate's Jacobians): F and H are evaluated at the
+// latest estimate as in the standard EKF, and the unobservable directions N (n × 3: global
+// translation x, y and rotation about the origin) are carried with the state: N_r ← F_r N_r at
+// every predict, N_f = G_x N for a new block, rows dropped with their block. Every measurement
+// Jacobian is replaced by the nearest one (least squares on its non-zero columns S) with
+// H N = 0:   H_S ← H_S − (H_S N_S)(N_Sᵀ N_S)⁺ N_Sᵀ.
+// So, as under FEJ, no measurement gains information along N, while every Jacobian stays the
+// latest estimate's up to that projection. FEJ's Φ is built from prior positions, which the
+// updates move step by step; where the corrections are large it maps the heading's
+// uncertainty wrongly, and with the wheel radii estimated such runs diverge
+// (docs/estimator_extensions.md "Observability-constrained EKF").
+//
 // Compressed representation (EkfSlamOptions::compressed, Guivant & Nebot 2001; see
 // docs/compressed_ekf.md). The same estimate, at a per-step cost that does not grow with the
 // map: the state is split into an active part A (robot states, pose clones, axis directions
@@ -52,10 +65,13 @@
 
 namespace irslam::slam {
 
-enum class JacobianMode { kStandard, kFej };
+enum class JacobianMode { kStandard, kFej, kObservabilityConstrained };
 
-// "standard" | "fej"; throws std::invalid_argument naming the expected values otherwise.
+// "standard" (or "ekf") | "fej" | "oc"; throws std::invalid_argument naming the expected
+// values otherwise.
 JacobianMode ParseJacobianMode(std::string_view name);
+// The estimator's name of a mode: "ekf", "fej", "oc".
+std::string_view EstimatorName(JacobianMode mode);
 
 // kAxis: the direction α of one axis family of the rectilinear prior (rectilinear.h), 1 entry.
 enum class StateKind { kWall, kConcaveCorner, kConvexCorner, kPoseClone, kAxis };
@@ -176,6 +192,7 @@ class EkfSlam {
   void ApplyUpdate(std::span<const BeamObservation> beams);
   // Update with a dense Jacobian H (m × state_size()), residual ν = z − h(x̂) and noise R
   // (m × m), Joseph form: e.g. a constraint between features (R ≈ 0: two map lines are one).
+  // "oc": H is first projected onto N's complement on its non-zero columns (see the top).
   void ApplyLinearUpdate(const Eigen::MatrixXd& H, const Eigen::VectorXd& nu,
                          const Eigen::MatrixXd& R);
 
@@ -228,6 +245,8 @@ class EkfSlam {
   // The last propagation Jacobian used (Φ for FEJ, F_x for standard).
   const Eigen::Matrix3d& last_propagation_jacobian() const { return last_F_; }
   JacobianMode mode() const { return mode_; }
+  // kObservabilityConstrained: the propagated unobservable directions (n × 3).
+  const Eigen::MatrixXd& unobservable_directions() const { return N_; }
   const RobotModel& robot() const { return robot_; }
 
   bool compressed() const { return options_.compressed.enabled; }
@@ -295,6 +314,10 @@ class EkfSlam {
   std::vector<StateBlock> blocks_;
   Eigen::Vector3d pose_prior_;
   Eigen::Matrix3d last_F_{Eigen::Matrix3d::Identity()};
+  // kObservabilityConstrained: the unobservable directions N (n × 3: translation x, y,
+  // rotation), propagated through every Φ and augmentation G_x; every H is projected onto
+  // N's orthogonal complement on its non-zero columns.
+  Eigen::MatrixXd N_;
   int next_id_{0};
   int robot_dim_{3};
 };

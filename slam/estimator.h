@@ -42,7 +42,7 @@ struct EstimatorCounters {
 class Estimator {
  public:
   virtual ~Estimator() = default;
-  virtual std::string_view name() const = 0;  // "none", "ekf", "fej"
+  virtual std::string_view name() const = 0;  // "none", "ekf", "fej", "oc"
   virtual void Predict(std::int32_t ticks_left, std::int32_t ticks_right) = 0;
   // The bumper's state over the encoder interval the next Predict describes (the robot's own
   // sensor): while pressed the wheels may slip against what the robot pushes

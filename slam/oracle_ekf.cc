@@ -20,7 +20,7 @@ OracleEkf::OracleEkf(const EstimatorDef& def, OracleTopology topology)
       rectilinear_(def.rectilinear) {}
 
 std::string_view OracleEkf::name() const {
-  return filter_.mode() == JacobianMode::kFej ? "fej" : "ekf";
+  return EstimatorName(filter_.mode());
 }
 
 void OracleEkf::Predict(std::int32_t ticks_left, std::int32_t ticks_right) {

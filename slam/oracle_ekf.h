@@ -71,7 +71,8 @@ class OracleEkf final : public Estimator {
   EstimatorCounters counters_;
 };
 
-// EKF ("ekf", standard Jacobians) or FEJ-EKF ("fej") with ground-truth association.
+// EKF ("ekf", standard Jacobians), FEJ-EKF ("fej") or OC-EKF ("oc") with ground-truth
+// association.
 // Throws std::invalid_argument for a robot without sensors.
 std::unique_ptr<Estimator> MakeOracleEkf(const EstimatorDef& def, OracleTopology topology);
 

@@ -158,7 +158,12 @@ int FuseCoincidentLines(ScenarioBranch& branch, const ScenarioOptions& o) {
     for (const StateBlock* b : {first, second}) {
       const bool is_x = b == x.block;
       const Eigen::Matrix<double, 2, 3>& J = is_x ? mx.J : my.J;
-      const Eigen::Matrix3d N_b = FeatureGaugeRows(*b, b->first_estimate);
+      Eigen::Matrix3d N_b = Eigen::Matrix3d::Zero();
+      if (f.mode() == JacobianMode::kObservabilityConstrained) {
+        N_b.topRows(b->dim) = f.unobservable_directions().middleRows(b->offset, b->dim);
+      } else {
+        N_b = FeatureGaugeRows(*b, b->first_estimate);
+      }
       for (int k = 0; k < b->dim; ++k) {
         const Eigen::Vector2d h = is_x ? Eigen::Vector2d(0.0 + J(0, k), 0.0 + J(1, k))
                                        : Eigen::Vector2d(0.0 - J(0, k), 0.0 - J(1, k));
@@ -177,7 +182,8 @@ int FuseCoincidentLines(ScenarioBranch& branch, const ScenarioOptions& o) {
       G_c.col(c) = entries[static_cast<std::size_t>(c)];
       N_c.row(c) = gauge[static_cast<std::size_t>(c)];
     }
-    if (o.fuse_observability_constrained && f.mode() == JacobianMode::kFej) {
+    if ((o.fuse_observability_constrained && f.mode() == JacobianMode::kFej) ||
+        f.mode() == JacobianMode::kObservabilityConstrained) {
       // Δ linearised where the two lines differ sees the map's global translation through
       // n(φ_X) − n(φ_Y); with R ≈ 0 that is near-infinite information along a direction no
       // measurement can observe (FEJ's rule H·N = 0 broken). N at the first estimates, as

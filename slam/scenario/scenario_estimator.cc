@@ -72,7 +72,7 @@ ScenarioEstimator::ScenarioEstimator(const EstimatorDef& def, std::size_t checkp
 }
 
 std::string_view ScenarioEstimator::name() const {
-  return best().filter.mode() == JacobianMode::kFej ? "fej" : "ekf";
+  return EstimatorName(best().filter.mode());
 }
 
 void ScenarioEstimator::Predict(std::int32_t ticks_left, std::int32_t ticks_right) {

@@ -1,5 +1,6 @@
 // Filter consistency over Monte Carlo runs in the Box2D loop (issue 3, SPEC §6): FEJ's pose
 // ANEES lies inside the two-sided 95 % band of χ²_{3N}/N; the standard EKF's is reported.
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -112,6 +113,42 @@ TEST(ConsistencyTest, DefaultVacuumDrivingWithBumpsStaysInTheBand) {
       << "FEJ ANEES " << runs.pose.mean << " outside [" << runs.pose.band.lower << ", "
       << runs.pose.band.upper << "]";
   std::printf("vacuum, L-room, 20 runs x 300 s: FEJ pose ANEES %.2f\n", runs.pose.mean);
+}
+
+// The best measured estimator configuration (the IR spot, the wheel radii estimated, the
+// counts' quantisation, contact slip of the two wheels correlated 0.96) under the vacuum,
+// 50 runs × 120 s with oracle association in the two apartments where FEJ with it diverges:
+// FEJ's propagation Jacobian is built from prior positions, which the updates move, and with
+// the wheel radii in the state a run's heading and radii run away together (measured pose
+// ANEES 40.7 and 130.6, worst runs' ATE 1.3 m and 1.9 m, band [2.36, 3.72]). "oc" keeps the
+// latest estimate's Jacobians and projects out the unobservable directions it carries
+// (slam/ekf_slam.h): measured 5.17 and 3.86, worst runs 0.38 m and 0.20 m — above the band
+// still, but bounded, and no run lost.
+TEST(ConsistencyTest, ObservabilityConstrainedEkfHoldsWhereFejWithWheelStatesDiverges) {
+  for (const char* world : {"apartments/r2v_05ba1a32_diag", "apartments/r2v_01d1a3c5_typical"}) {
+    RunConfig config;
+    config.duration_s = 120.0;
+    config.controller.kind = "vacuum";
+    config.model_spot = true;
+    config.estimate_wheels = true;
+    config.model_quantisation = true;
+    config.contact_slip_correlation = 0.96;
+    config.estimator = EstimatorKind::kFej;
+    const MonteCarloResult fej = OracleRuns(world, config, 50);
+    config.estimator = EstimatorKind::kOc;
+    const MonteCarloResult oc = OracleRuns(world, config, 50);
+    const auto worst_ate = [](const MonteCarloResult& r) {
+      double worst = 0.0;
+      for (const RunMetrics& m : r.metrics) worst = std::max(worst, m.slam->ate_rmse_m);
+      return worst;
+    };
+    EXPECT_GT(fej.pose.mean, 10.0 * fej.pose.band.upper) << world;
+    EXPECT_GT(worst_ate(fej), 1.0) << world;
+    EXPECT_LT(oc.pose.mean, 1.5 * oc.pose.band.upper) << world;
+    EXPECT_LT(worst_ate(oc), 0.5) << world;
+    std::printf("%s, vacuum, 50 runs x 120 s: pose ANEES FEJ %.2f, oc %.2f; worst ATE %.2f m, %.2f m\n",
+                world, fej.pose.mean, oc.pose.mean, worst_ate(fej), worst_ate(oc));
+  }
 }
 
 }  // namespace

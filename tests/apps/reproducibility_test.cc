@@ -125,7 +125,7 @@ TEST(ReproducibilityTest, BadConfigurationsExitTwoNamingFileKeyAndValidValues) {
   }
   const auto r = Irslam("run --config " + bad + " -q --out " + (d / "o").string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find(bad + ": /estimator/kind: expected one of none, ekf, fej, got \"kalman\""),
+  EXPECT_NE(r.output.find(bad + ": /estimator/kind: expected one of none, ekf, fej, oc, got \"kalman\""),
             std::string::npos) << r.output;
   const auto s = Irslam("run " + kWorldsDir + "rectangle.json --set estimator.scenario.gate=3 -q --out " +
                         (d / "o").string());
@@ -143,7 +143,7 @@ TEST(ReproducibilityTest, ScenarioAssociationWithoutAnEstimatorIsRefused) {
   const auto r = Irslam("run " + kWorldsDir + "rectangle.json --association scenario --duration 2 -q --out " +
                         FreshDir("scenario_none").string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("--association scenario needs --estimator ekf or fej"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--association scenario needs --estimator ekf, fej or oc"), std::string::npos) << r.output;
 }
 
 TEST(ReproducibilityTest, BarePngFileNameLandsInTheOutputDirectory) {

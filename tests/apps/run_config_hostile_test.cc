@@ -66,7 +66,7 @@ TEST(RunConfigHostileTest, LargeValuesAreDescribedNotDumped) {
             "c.json: /seed: expected a non-negative integer below 2^64, got an array of 100000 values");
   const std::string m = ConfigReadMessage(Replaced(Valid(), "\"kind\": \"none\"", "\"kind\": \"" + std::string(5000, 'x') + "\""));
   EXPECT_LT(m.size(), 200u) << m;
-  EXPECT_NE(m.find("c.json: /estimator/kind: expected one of none, ekf, fej, got \"xxx"), std::string::npos) << m;
+  EXPECT_NE(m.find("c.json: /estimator/kind: expected one of none, ekf, fej, oc, got \"xxx"), std::string::npos) << m;
 }
 
 TEST(RunConfigHostileTest, WrongTypesOfTheFreeTextKeysAreUsageErrors) {

@@ -95,7 +95,7 @@ TEST(RunConfigIoTest, UnknownKeyNamesTheClosestKnownOne) {
 
 TEST(RunConfigIoTest, WrongValuesNameTheFileTheKeyAndTheValidValues) {
   EXPECT_EQ(ConfigReadMessage(Edited([](auto& j) { j["estimator"]["kind"] = "kalman"; })),
-            "c.json: /estimator/kind: expected one of none, ekf, fej, got \"kalman\"");
+            "c.json: /estimator/kind: expected one of none, ekf, fej, oc, got \"kalman\"");
   EXPECT_EQ(ConfigReadMessage(Edited([](auto& j) { j["duration_s"] = -5; })),
             "c.json: /duration_s: expected simulated seconds in [0.1, 86400], got -5");
   EXPECT_EQ(ConfigReadMessage(Edited([](auto& j) { j["estimator"]["scenario"]["max_branches"] = 2.5; })),

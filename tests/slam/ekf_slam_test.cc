@@ -155,6 +155,7 @@ TEST(EkfSlamTest, CopiesAreIndependentBeliefs) {
 TEST(EkfSlamTest, ParseJacobianModeRejectsUnknownNames) {
   EXPECT_EQ(ParseJacobianMode("fej"), JacobianMode::kFej);
   EXPECT_EQ(ParseJacobianMode("standard"), JacobianMode::kStandard);
+  EXPECT_EQ(ParseJacobianMode("oc"), JacobianMode::kObservabilityConstrained);
   EXPECT_THROW(ParseJacobianMode("FEJ-EKF"), std::invalid_argument);
 }
 
@@ -206,12 +207,15 @@ struct NullspaceResiduals {
   double max_HN{0.0};             // |H_k N_k|
   double max_propagation{0.0};    // |Φ_k N_k − N_{k+1}|
   double max_next_HPhiN{0.0};     // |H_{k+1} Φ_k N_k|: the propagated direction observed?
+  double max_jacobian_change{0.0};  // "oc": max |H − H_latest| / |H_latest| (the projection)
+  int beams{0};
 };
 
 // Runs the oracle filter through 40 s of the synthetic room (walls, then a corner after the
 // first turn) and measures the nullspace property at every step. N_k is built at the point
 // the step's measurements are linearised at (FEJ: robot prior and first estimates; standard:
-// the latest estimates before the update). Residuals are relative to |H|·|N|.
+// the latest estimates before the update; "oc": the directions the filter carries). Residuals
+// are relative to |H|·|N|.
 NullspaceResiduals MeasureNullspace(JacobianMode mode) {
   testing::SyntheticDef def;
   def.seed = 5;
@@ -232,7 +236,9 @@ NullspaceResiduals MeasureNullspace(JacobianMode mode) {
   for (int k = 0; k < 100 * 40; ++k) {
     const testing::SyntheticFrame frame = sim.Step();
     const EkfSlam& f = oracle.filter();
-    const Eigen::MatrixXd Nk = Nullspace(f, point_of(f), FeaturePoints(f));
+    const bool oc = mode == JacobianMode::kObservabilityConstrained;
+    const Eigen::MatrixXd Nk =
+        oc ? f.unobservable_directions() : Nullspace(f, point_of(f), FeaturePoints(f));
     std::vector<int> ids_k;
     for (const StateBlock& b : f.blocks()) ids_k.push_back(b.id);
     if (!frame.scan.empty()) {
@@ -244,6 +250,15 @@ NullspaceResiduals MeasureNullspace(JacobianMode mode) {
             if (!obs.valid) continue;
             const Eigen::RowVectorXd h = FullRow(f, obs);
             res.max_HN = std::max(res.max_HN, relative(h * Nk, h, Nk));
+            ++res.beams;
+            if (oc) {
+              const RangePrediction latest = f.PredictBeamStart(b.id, seg, s).latest;
+              Eigen::RowVectorXd h_latest = Eigen::RowVectorXd::Zero(f.state_size());
+              h_latest.head<3>() = latest.H_pose;
+              h_latest.segment(b.offset, b.dim) = latest.H_feature.head(b.dim);
+              res.max_jacobian_change = std::max(
+                  res.max_jacobian_change, (h - h_latest).norm() / h_latest.norm());
+            }
           }
         }
       }
@@ -256,7 +271,8 @@ NullspaceResiduals MeasureNullspace(JacobianMode mode) {
     if (ids_next != ids_k || ids_k.empty()) continue;  // the update added or removed states
     Eigen::MatrixXd Phi = Eigen::MatrixXd::Identity(after.state_size(), after.state_size());
     Phi.topLeftCorner<3, 3>() = after.last_propagation_jacobian();
-    const Eigen::MatrixXd Nk1 = Nullspace(after, point_of(after), FeaturePoints(after));
+    const Eigen::MatrixXd Nk1 = oc ? after.unobservable_directions()
+                                   : Nullspace(after, point_of(after), FeaturePoints(after));
     res.max_propagation = std::max(res.max_propagation, (Phi * Nk - Nk1).cwiseAbs().maxCoeff());
     for (const StateBlock& b : after.blocks()) {
       if (!IsMapFeature(b)) continue;
@@ -278,6 +294,23 @@ TEST(FejTest, PropagationMapsNullspaceOntoNextNullspace) {
   const NullspaceResiduals fej = MeasureNullspace(JacobianMode::kFej);
   EXPECT_LT(fej.max_propagation, 1e-12);
   EXPECT_LT(fej.max_next_HPhiN, 1e-12);
+}
+
+// "oc" meets FEJ's two rules with the latest estimate's Jacobians: every Jacobian it uses
+// annihilates the directions it carries, the propagation Jacobian it reports maps them onto the
+// next step's, and the next measurement does not observe them; its Jacobians differ from the
+// standard EKF's by the projection only (the directions drift from the latest estimate's
+// nullspace by the updates' corrections: a few per cent here).
+TEST(ObservabilityConstrainedTest, JacobiansAnnihilateTheCarriedNullspace) {
+  const NullspaceResiduals oc = MeasureNullspace(JacobianMode::kObservabilityConstrained);
+  EXPECT_GT(oc.beams, 100);
+  EXPECT_LT(oc.max_HN, 1e-12);
+  EXPECT_LT(oc.max_propagation, 1e-12);
+  EXPECT_LT(oc.max_next_HPhiN, 1e-12);
+  EXPECT_GT(oc.max_jacobian_change, 0.0);
+  EXPECT_LT(oc.max_jacobian_change, 0.1);
+  std::printf("oc: %d beams, largest change of a Jacobian by the projection %.4f\n", oc.beams,
+              oc.max_jacobian_change);
 }
 
 TEST(FejTest, StandardEkfObservesTheUnobservableDirections) {

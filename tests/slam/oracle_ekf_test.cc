@@ -112,13 +112,18 @@ double AneesInBandFraction(const std::string& jacobians, double* time_average) {
   return static_cast<double>(in) / n;
 }
 
-TEST(OracleEkfConsistencyTest, FejPoseAneesLiesInTheChiSquareBand) {
+TEST(OracleEkfConsistencyTest, FejAndOcPoseAneesLieInTheChiSquareBand) {
   double fej_mean = 0.0, standard_mean = 0.0;
   const double fej_in = AneesInBandFraction("fej", &fej_mean);
   const double standard_in = AneesInBandFraction("standard", &standard_mean);
+  double oc_mean = 0.0;
+  const double oc_in = AneesInBandFraction("oc", &oc_mean);
   const ChiSquareBand band = AverageNeesBand(50, 3);
   EXPECT_TRUE(band.Contains(fej_mean)) << "FEJ time-averaged ANEES " << fej_mean;
   EXPECT_GE(fej_in, 0.90) << "FEJ ANEES in band for " << fej_in << " of the steps";
+  EXPECT_TRUE(band.Contains(oc_mean)) << "oc time-averaged ANEES " << oc_mean;
+  EXPECT_GE(oc_in, 0.90) << "oc ANEES in band for " << oc_in << " of the steps";
+  std::printf("oc %.3f (%.0f %% of steps in band)\n", oc_mean, 100 * oc_in);
   RecordProperty("fej_anees", std::to_string(fej_mean));
   RecordProperty("fej_in_band", std::to_string(fej_in));
   RecordProperty("standard_anees", std::to_string(standard_mean));

@@ -91,7 +91,7 @@ struct SyntheticRun {
   int max_state_size{0};
 };
 
-// jacobians: "standard" | "fej". The estimator's odometry noise model is `model_odometry`.
+// jacobians: "standard" | "fej" | "oc". The estimator's odometry noise model is `model_odometry`.
 SyntheticRun RunOracle(const SyntheticRoom& room, const SyntheticDef& sim_def,
                        const std::string& jacobians, const OdometryNoise& model_odometry,
                        double duration_s, bool corners = true);
