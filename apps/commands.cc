@@ -89,7 +89,7 @@ void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
   Bind(sub, o, "--wheel-tolerance", [](RunConfig& c) -> double& { return c.wheel_radius_tolerance_rel; },
        "Relative sigma of each wheel's true radius, drawn per run (unknown to the estimator)")
       ->check(NumberIn(kWheelToleranceBounds))->capture_default_str();
-  BindFlag(sub, o, "--estimate-wheels", [](RunConfig& c) -> bool& { return c.estimate_wheels; },
+  BindFlag(sub, o, "--estimate-wheels,!--no-estimate-wheels", [](RunConfig& c) -> bool& { return c.estimate_wheels; },
            "The estimator estimates each wheel's radius error (prior sigma: --wheel-tolerance)");
   Bind(sub, o, "--contact-slip", [](RunConfig& c) -> double& { return c.contact_slip_sigma_rel; },
        "Relative sigma of the wheels' counts while the bumper is pressed (one scale error per contact episode; 0: not modelled)")
@@ -97,9 +97,9 @@ void AddRunOptions(CLI::App* sub, RunOptions& o, bool with_outputs) {
   Bind(sub, o, "--contact-slip-correlation", [](RunConfig& c) -> double& { return c.contact_slip_correlation; },
        "Correlation of the two wheels' contact slip (1: both slip together, pinned head-on; 0: independent)")
       ->check(NumberIn(kContactSlipCorrelationBounds))->capture_default_str();
-  BindFlag(sub, o, "--model-quantisation", [](RunConfig& c) -> bool& { return c.model_quantisation; },
+  BindFlag(sub, o, "--model-quantisation,!--no-model-quantisation", [](RunConfig& c) -> bool& { return c.model_quantisation; },
            "The estimator reports the encoder counts' quantisation (floors of the wheel angles) with the pose covariance");
-  BindFlag(sub, o, "--model-spot", [](RunConfig& c) -> bool& { return c.model_spot; },
+  BindFlag(sub, o, "--model-spot,!--no-model-spot", [](RunConfig& c) -> bool& { return c.model_spot; },
            "The estimator models the IR spot (nearest of its fan of rays) instead of one ray");
   sub->add_option("--odometry-noise", o.odometry_noise,
                   "Estimator odometry noise a_u,b_u[,c_u] (sigma_u = a_u*|u| + c_u*|u_R - u_L|/2 + b_u counts; "

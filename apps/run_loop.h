@@ -91,12 +91,12 @@ struct RunConfig {
   // calibrated odometry noise also covers each run's unmodelled wheel-radius bias, and the
   // one-ray model's bias had hidden that. Off by default: with estimate_wheels as well the
   // pose is still conservative (ANEES 1.53; README, "Scenario SLAM over seeds").
-  bool model_spot{false};
+  bool model_spot{true};
   // The estimator estimates each wheel's radius error (OdometryNoise::wheel_scale_sigma_rel,
   // prior σ = wheel_radius_tolerance_rel, the manufacturing tolerance) and models only the
   // white part of the count error (kCalibratedWhiteOdometryNoise) unless odometry_noise is
   // set.
-  bool estimate_wheels{false};
+  bool estimate_wheels{true};
   // While the bumper is pressed the estimator gives each wheel's counts of the contact
   // episode one unknown common scale error of this σ (slam/contact_slip.h): pinned against
   // a wall, wheels turn and the body does not. 0.5: a full slip (no motion at all) is a 2σ
@@ -105,7 +105,7 @@ struct RunConfig {
   // The correlation ρ of the two wheels' episode scale errors (slam/contact_slip.h): a robot
   // pinned head-on or wedged while pivoting slips both wheels fully and together. 0: the
   // wheels slip independently.
-  double contact_slip_correlation{0.0};
+  double contact_slip_correlation{0.96};
   // The impact of a contact, added at its onset (slam::OdometryNoise::contact_impact_*): σ of
   // the heading (rad) and of the travel (m) the obstacle gives the body while the wheels
   // count on. 0: not modelled.
@@ -115,7 +115,7 @@ struct RunConfig {
   // (slam::OdometryNoise::count_quantisation): the counts are floors of the wheel angles, so
   // the pose lags by up to a count from the first interval on, while the known start pose
   // starts the covariance at zero.
-  bool model_quantisation{false};
+  bool model_quantisation{true};
   // The estimator's wheel base as a multiple of the world's (slam::RobotModel::wheel_base_m):
   // the effective track the body turns with (kCalibratedWheelBaseScale). 1: the nominal.
   double wheel_base_scale{kCalibratedWheelBaseScale};

@@ -23,8 +23,26 @@ MonteCarloResult OracleRuns(const std::string& name, RunConfig config, int runs)
   return RunMonteCarlo(world, worlds::ComputeTrueMap(world), config, runs, 0);
 }
 
-MonteCarloResult RunFifty(const std::string& estimator) {
+// The estimator models before the defaults of 2026-12-25: one ray per beam, the wheel radii
+// not estimated (the calibrated odometry noise covers their bias), no quantisation term,
+// independent contact slip of the two wheels.
+RunConfig BaselineModels() {
   RunConfig config;
+  config.model_spot = false;
+  config.estimate_wheels = false;
+  config.model_quantisation = false;
+  config.contact_slip_correlation = 0.0;
+  return config;
+}
+
+// Under the wall follower in the rectangle, with the baseline models: the white noise
+// calibrated for them keeps FEJ in the band. With the default models (the spot, the wheel
+// radii, the quantisation term) the same runs are conservative, FEJ 1.41 and the standard
+// EKF 1.40 (measured 2026-12-25): with the radii estimated, what that noise was calibrated
+// to cover between events is almost nothing (README "Open targets"); the default
+// controller's runs are in the band (DefaultVacuumDrivingWithBumpsStaysInTheBand).
+MonteCarloResult RunFifty(const std::string& estimator) {
+  RunConfig config = BaselineModels();
   config.duration_s = 120.0;
   config.estimator = ParseEstimatorKind(estimator);
   return OracleRuns("rectangle", config, 50);
@@ -49,14 +67,14 @@ TEST(ConsistencyTest, FejPoseAneesOverFiftyRunsLiesInTheChiSquareBand) {
 // The start pose is known, so the covariance starts at zero, while the counts are floors of
 // the wheel angles: from the first interval the pose lags the truth by up to a count per wheel
 // (0.44 mm, 0.1° of heading), which white count noise of 0.0066 counts per interval cannot
-// describe. The first second of the 50 rectangle runs above (the default configuration):
+// describe. The first second of the 50 rectangle runs above (the baseline models):
 // pose ANEES 7.53 (`irslam mc worlds/rectangle.json --runs 50 --duration 1 --seed 1000
 // --estimators fej`), 437 at its worst step. With the floors' bounded
 // error reported with the pose (RunConfig::model_quantisation, slam::CountQuantisationCovariance)
 // (`--model-quantisation`) it is 1.18, at most 3 — under the band's upper edge; below its lower one, since the lag's
 // second moment holds its mean half count, which the estimator does not subtract.
 TEST(ConsistencyTest, CountQuantisationTermRemovesTheFirstSecondsOverconfidence) {
-  RunConfig config;
+  RunConfig config = BaselineModels();
   config.duration_s = 1.0;
   config.estimator = EstimatorKind::kFej;
   const MonteCarloResult without = OracleRuns("rectangle", config, 50);
@@ -106,7 +124,8 @@ TEST(ConsistencyTest, WedgedVacuumTurningItsWheelsStaysInTheBandWhenContactSlipI
 }
 
 // The default vacuum (bumps, backs off a held bumper, turns in place, spirals) with the
-// default estimator configuration: inside the band (measured 3.59).
+// default estimator configuration: inside the band (measured 2.18; 3.59 with the baseline
+// models).
 TEST(ConsistencyTest, DefaultVacuumDrivingWithBumpsStaysInTheBand) {
   const MonteCarloResult runs = RunVacuum(true, RunConfig{}.contact_slip_sigma_rel);
   EXPECT_TRUE(runs.pose.band.Contains(runs.pose.mean))

@@ -84,7 +84,8 @@ TEST(ReproducibilityTest, EveryOptionThatChangesAResultIsInConfigJson) {
   const std::vector<std::string> options = {
       "--seed 2", "--duration 5", "--physics-rate 400", "--controller bounce", "--controller wall-follow",
       "--speed 0.1", "--estimator ekf", "--association oracle", "--wheel-tolerance 0.01",
-      "--estimate-wheels", "--model-spot", "--odometry-noise 0.05,0.01",
+      "--no-estimate-wheels", "--no-model-spot", "--no-model-quantisation", "--estimator oc",
+      "--odometry-noise 0.05,0.01",
       "--set estimator.scenario.gate_one_beam_chi2=2", "--set estimator.wall_init.min_samples=6"};
   for (const std::string& option : options) {
     SCOPED_TRACE(option);

@@ -154,7 +154,7 @@ TEST(RunConfigIoTest, CalibratedOdometryNoiseMustBeThisBuildsConstants) {
   const std::string m = ConfigReadMessage(Edited([](auto& j) {
     j["estimator"]["odometry_noise"] = {{"source", "calibrated"}, {"a_u", 0.5}, {"b_u", 0.1}, {"correlation", 0.0}};
   }));
-  EXPECT_NE(m.find("c.json: /estimator/odometry_noise: expected this build's calibrated values (a_u 0.0299"),
+  EXPECT_NE(m.find("c.json: /estimator/odometry_noise: expected this build's calibrated values (a_u 0.0212"),
             std::string::npos) << m;
 }
 
