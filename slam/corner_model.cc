@@ -7,11 +7,18 @@ namespace irslam::slam {
 RangePrediction PredictCornerRange(const Eigen::Vector3d& pose, const Eigen::Vector3d& corner,
                                    CornerType type, CornerSegment segment,
                                    const SensorModel& sensor, double max_incidence_rad) {
-  const BeamRay ray = MakeBeamRay(pose, sensor);
+  return PredictCornerRange(pose, corner, type, segment, sensor,
+                            MakePredictionTrig(pose(2), corner(2), max_incidence_rad));
+}
+
+RangePrediction PredictCornerRange(const Eigen::Vector3d& pose, const Eigen::Vector3d& corner,
+                                   CornerType type, CornerSegment segment,
+                                   const SensorModel& sensor, const PredictionTrig& trig) {
+  const BeamRay ray = MakeBeamRay(pose, sensor, trig.cos_theta, trig.sin_theta);
   const Vec2 c{corner(0), corner(1)};
   const double phi = corner(2);
-  const Vec2 n{-std::sin(phi), std::cos(phi)};
-  const Vec2 u{std::cos(phi), std::sin(phi)};
+  const Vec2 n{-trig.sin_phi, trig.cos_phi};
+  const Vec2 u{trig.cos_phi, trig.sin_phi};
   const double sin_d = std::sin(ray.beam_rad - phi);
   const double cos_d = std::cos(ray.beam_rad - phi);
   const Vec2 c_minus_o = c - ray.origin;
@@ -38,7 +45,7 @@ RangePrediction PredictCornerRange(const Eigen::Vector3d& pose, const Eigen::Vec
     free_distance = -sign * Dot(u, c_minus_o);
     out.along_m = Dot(n, ray.origin + out.range_m * UnitVector(ray.beam_rad) - c);
   }
-  out.valid = std::abs(D) >= std::cos(max_incidence_rad) && out.range_m > 0.0 &&
+  out.valid = std::abs(D) >= trig.cos_max_incidence && out.range_m > 0.0 &&
               free_distance > 0.0;
   return out;
 }

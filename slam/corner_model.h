@@ -31,6 +31,10 @@ RangePrediction PredictCornerRange(const Eigen::Vector3d& pose, const Eigen::Vec
                                    CornerType type, CornerSegment segment,
                                    const SensorModel& sensor,
                                    double max_incidence_rad = kDefaultMaxIncidenceRad);
+// The same with the ray-independent trigonometry given (MakePredictionTrig(θ, φ_c, limit)).
+RangePrediction PredictCornerRange(const Eigen::Vector3d& pose, const Eigen::Vector3d& corner,
+                                   CornerType type, CornerSegment segment,
+                                   const SensorModel& sensor, const PredictionTrig& trig);
 
 // The canonical wall (r_w, φ_w) (free side on the left) that a corner segment lies on.
 Eigen::Vector2d CornerSegmentWall(const Eigen::Vector3d& corner, CornerType type,

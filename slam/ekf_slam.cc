@@ -174,19 +174,32 @@ Eigen::VectorXd EkfSlam::value(int id) const {
 
 namespace {
 
+// The ray-independent trigonometry of a prediction on `block` (its angle entry).
+PredictionTrig TrigOf(const Eigen::Vector3d& pose, const StateBlock& block,
+                      const Eigen::Vector3d& feature, double max_incidence_rad) {
+  return MakePredictionTrig(pose(2), feature(block.kind == StateKind::kWall ? 1 : 2),
+                            max_incidence_rad);
+}
+
 RangePrediction PredictRange(const Eigen::Vector3d& pose, const StateBlock& block,
                              const Eigen::Vector3d& feature, CornerSegment segment,
-                             const SensorModel& sensor, double max_incidence_rad) {
+                             const SensorModel& sensor, const PredictionTrig& trig) {
   if (block.kind == StateKind::kWall) {
     // The anchored wall in the frame translated to its anchor (ranges and Jacobians do not
     // change with a translation; `along_m` becomes relative to the anchor).
     Eigen::Vector3d local = pose;
     local(0) -= block.anchor.x;
     local(1) -= block.anchor.y;
-    return PredictWallRange(local, feature.head<2>(), sensor, max_incidence_rad);
+    return PredictWallRange(local, feature.head<2>(), sensor, trig);
   }
-  return PredictCornerRange(pose, feature, CornerTypeOf(block.kind), segment, sensor,
-                            max_incidence_rad);
+  return PredictCornerRange(pose, feature, CornerTypeOf(block.kind), segment, sensor, trig);
+}
+
+RangePrediction PredictRange(const Eigen::Vector3d& pose, const StateBlock& block,
+                             const Eigen::Vector3d& feature, CornerSegment segment,
+                             const SensorModel& sensor, double max_incidence_rad) {
+  return PredictRange(pose, block, feature, segment, sensor,
+                      TrigOf(pose, block, feature, max_incidence_rad));
 }
 
 // The sensor as one ray of its spot: ray k's heading, a single ray.
@@ -207,11 +220,11 @@ RangePrediction PredictSpotRange(const Eigen::Vector3d& pose, const StateBlock& 
   if (sensor.fan_rays <= 1) {
     return PredictRange(pose, block, feature, segment, sensor, max_incidence_rad);
   }
+  const PredictionTrig trig = TrigOf(pose, block, feature, max_incidence_rad);
   RangePrediction best;
   bool found = false;
   for (int k = 0; k < sensor.fan_rays; ++k) {
-    const RangePrediction p =
-        PredictRange(pose, block, feature, segment, SingleRay(sensor, k), max_incidence_rad);
+    const RangePrediction p = PredictRange(pose, block, feature, segment, SingleRay(sensor, k), trig);
     if (!p.valid) continue;
     if (!found || p.range_m < best.range_m) {
       best = p;
@@ -221,7 +234,7 @@ RangePrediction PredictSpotRange(const Eigen::Vector3d& pose, const StateBlock& 
   }
   if (found) return best;
   ray = sensor.fan_rays / 2;  // no ray valid: the central ray's (invalid) prediction
-  return PredictRange(pose, block, feature, segment, SingleRay(sensor, ray), max_incidence_rad);
+  return PredictRange(pose, block, feature, segment, SingleRay(sensor, ray), trig);
 }
 
 }  // namespace

@@ -22,12 +22,31 @@ struct BeamRay {
   Vec2 dorigin_dtheta;    // ∂o_i/∂θ
 };
 
-inline BeamRay MakeBeamRay(const Eigen::Vector3d& pose, const SensorModel& sensor) {
-  const double c = std::cos(pose(2)), s = std::sin(pose(2));
+// The trigonometry one prediction needs that does not depend on the ray: of the robot's
+// heading, of the feature's angle φ (a wall's or a corner's) and the incidence limit. A
+// spot's rays share it (the same values the single-ray functions compute).
+struct PredictionTrig {
+  double cos_theta{1.0}, sin_theta{0.0};  // of the pose heading
+  double cos_phi{1.0}, sin_phi{0.0};      // of φ
+  double cos_max_incidence{0.0};
+};
+
+inline PredictionTrig MakePredictionTrig(double theta_rad, double phi_rad,
+                                         double max_incidence_rad) {
+  return {std::cos(theta_rad), std::sin(theta_rad), std::cos(phi_rad), std::sin(phi_rad),
+          std::cos(max_incidence_rad)};
+}
+
+inline BeamRay MakeBeamRay(const Eigen::Vector3d& pose, const SensorModel& sensor, double c,
+                           double s) {
   const Vec2 m{sensor.robot_from_sensor.x, sensor.robot_from_sensor.y};
   const Vec2 rotated{c * m.x - s * m.y, s * m.x + c * m.y};
   return {Vec2{pose(0), pose(1)} + rotated, WrapAngle(pose(2) + sensor.robot_from_sensor.theta_rad),
           Perp(rotated)};
+}
+
+inline BeamRay MakeBeamRay(const Eigen::Vector3d& pose, const SensorModel& sensor) {
+  return MakeBeamRay(pose, sensor, std::cos(pose(2)), std::sin(pose(2)));
 }
 
 struct RangePrediction {

@@ -32,10 +32,15 @@ Eigen::Matrix2d WallAboutAnchorJacobian(double phi_rad, Vec2 anchor) {
 
 RangePrediction PredictWallRange(const Eigen::Vector3d& pose, const Eigen::Vector2d& wall,
                                  const SensorModel& sensor, double max_incidence_rad) {
-  const BeamRay ray = MakeBeamRay(pose, sensor);
+  return PredictWallRange(pose, wall, sensor, MakePredictionTrig(pose(2), wall(1), max_incidence_rad));
+}
+
+RangePrediction PredictWallRange(const Eigen::Vector3d& pose, const Eigen::Vector2d& wall,
+                                 const SensorModel& sensor, const PredictionTrig& trig) {
+  const BeamRay ray = MakeBeamRay(pose, sensor, trig.cos_theta, trig.sin_theta);
   const double r = wall(0), phi = wall(1);
-  const Vec2 n{-std::sin(phi), std::cos(phi)};
-  const Vec2 u{std::cos(phi), std::sin(phi)};
+  const Vec2 n{-trig.sin_phi, trig.cos_phi};
+  const Vec2 u{trig.cos_phi, trig.sin_phi};
   const double D = std::sin(ray.beam_rad - phi);
   const double C = std::cos(ray.beam_rad - phi);
   RangePrediction out;
@@ -45,7 +50,7 @@ RangePrediction PredictWallRange(const Eigen::Vector3d& pose, const Eigen::Vecto
   const double z = out.range_m;
   out.H_pose << -n.x / D, -n.y / D, (-Dot(n, ray.dorigin_dtheta) - z * C) / D;
   out.H_feature << 1.0 / D, (Dot(u, ray.origin) + z * C) / D, 0.0;
-  out.valid = std::abs(D) >= std::cos(max_incidence_rad) && z > 0.0 && signed_distance > 0.0;
+  out.valid = std::abs(D) >= trig.cos_max_incidence && z > 0.0 && signed_distance > 0.0;
   out.along_m = Dot(u, ray.origin + z * UnitVector(ray.beam_rad));
   return out;
 }

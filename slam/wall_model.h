@@ -20,6 +20,9 @@ namespace irslam::slam {
 RangePrediction PredictWallRange(const Eigen::Vector3d& pose, const Eigen::Vector2d& wall,
                                  const SensorModel& sensor,
                                  double max_incidence_rad = kDefaultMaxIncidenceRad);
+// The same with the ray-independent trigonometry given (MakePredictionTrig(θ, φ_w, limit)).
+RangePrediction PredictWallRange(const Eigen::Vector3d& pose, const Eigen::Vector2d& wall,
+                                 const SensorModel& sensor, const PredictionTrig& trig);
 
 // Signed distance of a point from the wall line, positive on the free side: n·p − r_w.
 double WallSignedDistance(const Eigen::Vector2d& wall, Vec2 p);
