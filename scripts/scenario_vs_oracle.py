@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Scenario association against the oracle on the same runs, over many seeds.
 
-For each world and seed, runs `irslam run` twice with FEJ (oracle and scenario association,
+For each world and seed, runs `irslam run` twice with --estimator (FEJ by default; oracle and scenario association,
 everything else equal) and prints, per world, the issue-5 quantities per seed and their
 medians: position ATE of both modes, their ratio, walls found / seen, spurious walls,
 corners with the right type / found, and the worst wall angle error. The figure the README
@@ -40,7 +40,7 @@ def parse_seeds(text):
 def run_one(args, world, seed, association, out_root):
     out = os.path.join(out_root, f"{world}_{association}_{seed}")
     cmd = [args.irslam, "run", os.path.join(args.world_dir, world + ".json"),
-           "--seed", str(seed), "--duration", str(args.duration), "--estimator", "fej",
+           "--seed", str(seed), "--duration", str(args.duration), "--estimator", args.estimator,
            "--association", association, "--out", out, "--overwrite", "-q"] + args.run_args
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
@@ -57,6 +57,7 @@ def main():
     p.add_argument("--worlds", default="rectangle,l_room,furniture_room")
     p.add_argument("--seeds", default="1-12")
     p.add_argument("--duration", type=float, default=600.0)
+    p.add_argument("--estimator", default="fej", help="ekf, fej or oc (default fej)")
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--out", default=None, help="keep the runs here (default: a temp dir)")
     p.add_argument("--run-args", nargs=argparse.REMAINDER, default=[],
@@ -88,7 +89,7 @@ def main():
             except RuntimeError as e:
                 print(f"scenario_vs_oracle: {e}", file=sys.stderr)
                 return 1
-    print(f"FEJ, {args.duration:g} s, seeds {args.seeds}, "
+    print(f"{args.estimator.upper()}, {args.duration:g} s, seeds {args.seeds}, "
           f"{' '.join(args.run_args) or 'default options (vacuum controller)'}; ATE in cm")
     for w in worlds:
         print(f"\n{w}")
