@@ -19,10 +19,11 @@ build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
 
 demo: build
-	@$(BUILD)/apps/irslam run $(DEMO_WORLD) --seed 1 --duration 600 --estimator fej \
+	@$(BUILD)/apps/irslam run $(DEMO_WORLD) --seed 1 --duration 600 --estimator oc \
 	  --association scenario --out out/demo --png out/demo/final.png --video out/demo/run.mp4 \
 	  --overwrite
-	@$(BUILD)/apps/irslam mc $(DEMO_WORLD) --runs 50 --duration 120 --seed 1000 --out out/demo/mc \
+	@$(BUILD)/apps/irslam mc $(DEMO_WORLD) --runs 50 --duration 120 --seed 1000 --controller vacuum \
+	  --estimators oc,fej,ekf --out out/demo/mc \
 	  --overwrite
 
 test: build

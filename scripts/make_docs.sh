@@ -15,8 +15,9 @@ tmp=$(mktemp -d)
   --out "$tmp" --png docs/run_l_room.png --overwrite -q
 "$irslam" run worlds/two_rooms.json --seed 1 --duration 600 --estimator fej --association oracle \
   --out "$tmp" --png docs/run_two_rooms.png --overwrite -q
-"$irslam" mc worlds/rectangle.json --runs 50 --duration 120 --seed 1000 --out "$tmp/mc" -q
-for plot in anees errors_fej ate_boxplot; do cp "$tmp/mc/$plot.png" "docs/mc_$plot.png"; done
+"$irslam" mc worlds/rectangle.json --runs 50 --duration 120 --seed 1000 --controller vacuum \
+  --estimators oc,fej,ekf --out "$tmp/mc" -q
+for plot in anees errors_oc ate_boxplot; do cp "$tmp/mc/$plot.png" "docs/mc_$plot.png"; done
 rm -rf "$tmp"
 echo "docs/: $(ls docs/worlds | wc -l) world previews, docs/run_l_room.png, docs/run_two_rooms.png, docs/mc_*.png"
 "$build/examples/drive_square" docs/example_drive_square.png >/dev/null
