@@ -89,13 +89,16 @@ struct RunConfig {
   // 5.7 → 1.9, L-room 5.2 → 2.7 with the oracle — but then the pose is conservative (FEJ
   // oracle ANEES 1.97 over ConsistencyTest's 50 runs, under the band [2.36, 3.72]): the
   // calibrated odometry noise also covers each run's unmodelled wheel-radius bias, and the
-  // one-ray model's bias had hidden that. Off by default: with estimate_wheels as well the
-  // pose is still conservative (ANEES 1.53; README, "Scenario SLAM over seeds").
+  // one-ray model's bias had hidden that; with estimate_wheels as well it is conservative
+  // under the wall follower (ANEES 1.53; README, "Scenario SLAM over seeds"). On by default
+  // since 2026-12-25, with estimate_wheels, model_quantisation and contact slip correlated
+  // 0.96: the best configuration measured in the apartments, and consistent under the
+  // vacuum (README, "SLAM in real apartments"; docs/estimator_extensions.md).
   bool model_spot{true};
   // The estimator estimates each wheel's radius error (OdometryNoise::wheel_scale_sigma_rel,
   // prior σ = wheel_radius_tolerance_rel, the manufacturing tolerance) and models only the
   // white part of the count error (kCalibratedWhiteOdometryNoise) unless odometry_noise is
-  // set.
+  // set. On by default (see model_spot).
   bool estimate_wheels{true};
   // While the bumper is pressed the estimator gives each wheel's counts of the contact
   // episode one unknown common scale error of this σ (slam/contact_slip.h): pinned against
@@ -104,7 +107,7 @@ struct RunConfig {
   double contact_slip_sigma_rel{0.5};
   // The correlation ρ of the two wheels' episode scale errors (slam/contact_slip.h): a robot
   // pinned head-on or wedged while pivoting slips both wheels fully and together. 0: the
-  // wheels slip independently.
+  // wheels slip independently. Default 0.96 (see model_spot).
   double contact_slip_correlation{0.96};
   // The impact of a contact, added at its onset (slam::OdometryNoise::contact_impact_*): σ of
   // the heading (rad) and of the travel (m) the obstacle gives the body while the wheels
@@ -114,7 +117,7 @@ struct RunConfig {
   // The estimator reports the count quantisation's bounded pose error with the pose
   // (slam::OdometryNoise::count_quantisation): the counts are floors of the wheel angles, so
   // the pose lags by up to a count from the first interval on, while the known start pose
-  // starts the covariance at zero.
+  // starts the covariance at zero. On by default (see model_spot).
   bool model_quantisation{true};
   // The estimator's wheel base as a multiple of the world's (slam::RobotModel::wheel_base_m):
   // the effective track the body turns with (kCalibratedWheelBaseScale). 1: the nominal.

@@ -472,25 +472,31 @@ void EkfSlam::ApplyUpdate(std::span<const BeamObservation> beams) {
   JosephUpdate(M, S, nu);
 }
 
+Eigen::MatrixXd EkfSlam::ObservabilityConstrained(const Eigen::MatrixXd& H) const {
+  std::vector<int> support;
+  for (int j = 0; j < state_size(); ++j) {
+    if ((H.col(j).array() != 0.0).any()) support.push_back(j);
+  }
+  if (support.empty()) return H;
+  const Eigen::MatrixXd Ns = N_(support, Eigen::all);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ns, Eigen::ComputeThinU);
+  const Eigen::VectorXd& sv = svd.singularValues();
+  int rank = 0;
+  while (rank < sv.size() && sv(rank) > 1e-9 * std::max(1.0, sv(0))) ++rank;
+  const Eigen::MatrixXd U = svd.matrixU().leftCols(rank);
+  Eigen::MatrixXd out = H;
+  Eigen::MatrixXd Hs = H(Eigen::all, support);
+  Hs -= (Hs * U) * U.transpose();
+  out(Eigen::all, support) = Hs;
+  return out;
+}
+
 void EkfSlam::ApplyLinearUpdate(const Eigen::MatrixXd& H_given, const Eigen::VectorXd& nu,
                                 const Eigen::MatrixXd& R) {
   assert(H_given.cols() == state_size() && H_given.rows() == nu.size() && R.rows() == nu.size());
-  Eigen::MatrixXd H = H_given;
-  if (mode_ == JacobianMode::kObservabilityConstrained) {
-    std::vector<int> support;
-    for (int j = 0; j < state_size(); ++j) {
-      if ((H.col(j).array() != 0.0).any()) support.push_back(j);
-    }
-    const Eigen::MatrixXd Ns = N_(support, Eigen::all);
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ns, Eigen::ComputeThinU);
-    const Eigen::VectorXd& sv = svd.singularValues();
-    int rank = 0;
-    while (rank < sv.size() && sv(rank) > 1e-9 * std::max(1.0, sv(0))) ++rank;
-    const Eigen::MatrixXd U = svd.matrixU().leftCols(rank);
-    Eigen::MatrixXd Hs = H(Eigen::all, support);
-    Hs -= (Hs * U) * U.transpose();
-    H(Eigen::all, support) = Hs;
-  }
+  Eigen::MatrixXd constrained;
+  if (mode_ == JacobianMode::kObservabilityConstrained) constrained = ObservabilityConstrained(H_given);
+  const Eigen::MatrixXd& H = constrained.size() > 0 ? constrained : H_given;
   if (compressed()) {
     std::vector<char> need(state_size(), 0);
     for (int j = 0; j < state_size(); ++j) need[j] = (H.col(j).array() != 0.0).any();

@@ -283,6 +283,8 @@ class EkfSlam {
   // The block of map feature `feature_id`; throws std::out_of_range naming `caller` when
   // there is none (no block of that id, or it is not a wall or a corner).
   const StateBlock& MapFeatureBlock(int feature_id, const char* caller) const;
+  // "oc": H projected onto N's complement on its non-zero columns (see the top).
+  Eigen::MatrixXd ObservabilityConstrained(const Eigen::MatrixXd& H) const;
   // The latest-estimate prediction of PredictBeamStart; `ray`: the spot's ray.
   RangePrediction LatestBeamRange(const StateBlock& block, CornerSegment segment, int sensor,
                                   int& ray) const;
