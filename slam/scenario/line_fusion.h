@@ -25,7 +25,7 @@ bool MappedLineCovers(const EkfSlam& f, const Eigen::Vector2d& wall, double lo, 
 // that lie on one line — same free side, within duplicate_angle_rad and duplicate_offset_m,
 // and their difference Δ = line_X − line_Y within χ²₂(0.99) = merge_wall_chi2 of its
 // covariance J P Jᵀ + R — are made one by the constraint Δ = 0, an EKF update with R ≈ 0
-// (a perfect constraint; fuse_sigma_m, fuse_sigma_rad give it a tolerance). So a wall mapped
+// or a tolerance (fuse_sigma_m, fuse_sigma_rad; 5 mm and 0.25° by default). So a wall mapped
 // twice (the robot came back with drift before the first copy's extent reached it) becomes
 // consistent, and collinear pieces (the room wall on both sides of a cabinet) share their
 // line. Wherever the pieces lie: measured over seeds 1–12, fusing only pieces within the
@@ -35,7 +35,7 @@ bool MappedLineCovers(const EkfSlam& f, const Eigen::Vector2d& wall, double lo, 
 //
 // With FEJ (fuse_observability_constrained, the default) the constraint's Jacobian sees none
 // of the map's unobservable motions (ObservabilityConstrained at the blocks' first
-// estimates). Δ linearised where the lines differ sees the global translation through
+// estimates; with "oc" at the directions the filter carries, EkfSlam::unobservable_directions). Δ linearised where the lines differ sees the global translation through
 // n(φ_X) − n(φ_Y), and with R ≈ 0 that is near-infinite information along a direction
 // nothing observes: one wall fused from two corners' segments turned the robot and the map
 // 4.5° in 7 s (r2v_0794535b_l, seed 3, --model-spot --estimate-wheels --model-quantisation
@@ -53,7 +53,9 @@ bool MappedLineCovers(const EkfSlam& f, const Eigen::Vector2d& wall, double lo, 
 // right, the furniture room under the wall follower (seeds 1–12, median ATE, seeds meeting
 // every issue-5 bound): before 3.5 cm, 10; the default 2.9 cm, 9; 5 mm and 0.25° 4.0 cm, 9
 // (seed 1, which the loop test checks: 5.2 cm, above its 5 cm bound; the default 1.4 cm);
-// no fusion 4.6 cm, 7. So the tolerance is not the default.
+// no fusion 4.6 cm, 7. So the tolerance was not the default then. With the default models
+// of 2026-12-25 and "oc" it is (docs/estimator_extensions.md, "Line fusion under FEJ": the
+// apartments' pose ANEES median 5.32 → 4.17, ATE 6.94 → 6.23 cm).
 int FuseCoincidentLines(ScenarioBranch& branch, const ScenarioOptions& options);
 
 // How a feature block's entries move under the map's unobservable motions — a global

@@ -98,10 +98,13 @@ struct ScenarioOptions {
   // FEJ: the fusion constraint's Jacobian projected so that it sees none of the map's
   // unobservable motions (line_fusion.h).
   bool fuse_observability_constrained{true};
-  // The constraint's tolerance (σ of Δ's offset and angle); 0, the default, makes it perfect
-  // (kept regular at 1e-5). line_fusion.h has what 5 mm and 0.25° do.
-  double fuse_sigma_m{0.0};
-  double fuse_sigma_rad{0.0};
+  // The constraint's tolerance (σ of Δ's offset and angle); 0 makes it perfect (kept
+  // regular at 1e-5). The default since 2026-12-25, 5 mm and 0.25°: with the default
+  // estimator models it is more accurate and more consistent in the apartments ("oc": pose
+  // ANEES median 5.32 → 4.17, line precision 0.80 → 0.86), at a small cost in the rectangle
+  // under the vacuum (docs/estimator_extensions.md, "Line fusion under FEJ").
+  double fuse_sigma_m{0.005};
+  double fuse_sigma_rad{DegToRad(0.25)};
 };
 
 }  // namespace irslam::slam::scenario

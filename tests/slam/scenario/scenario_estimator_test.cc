@@ -307,7 +307,7 @@ TEST(ScenarioEstimatorTest, AgreeingMapsMergeAndDifferentMapsDoNot) {
 }
 
 // Loop closure on lines: the same wall mapped twice (two features 1 cm apart, each known to
-// 3 cm) is made one. With the default perfect constraint both then have the same line and
+// 3 cm) is made one. With a perfect constraint both then have the same line and
 // their difference no variance; with a tolerance σ the difference is what a linear update on
 // Δr with prior variance v = 2·(3 cm)² leaves: mean Δr·σ²/(v + σ²), variance v·σ²/(v + σ²).
 // A parallel wall 0.5 m away, or one 5 cm away but each known to 5 mm, stays apart.
@@ -328,6 +328,7 @@ TEST(ScenarioEstimatorTest, CoincidentLinesAreFusedAndDistinctOnesAreNot) {
     SCOPED_TRACE(tolerance_m);
     ScenarioOptions o = def.scenario;
     o.fuse_sigma_m = tolerance_m;
+    o.fuse_sigma_rad = 0.0;
     ScenarioBranch same = with_walls(0.01, 0.03);
     EXPECT_EQ(FuseCoincidentLines(same, o), 1);
     const std::vector<StateBlock>& b = same.filter.blocks();
@@ -342,7 +343,7 @@ TEST(ScenarioEstimatorTest, CoincidentLinesAreFusedAndDistinctOnesAreNot) {
     EXPECT_NEAR(var_diff, v * s2 / (v + s2), 1e-8);
     EXPECT_EQ(FuseCoincidentLines(same, o), 0);  // once is enough
   }
-  ASSERT_EQ(def.scenario.fuse_sigma_m, 0.0);  // the default: perfect
+  ASSERT_EQ(def.scenario.fuse_sigma_m, 0.005);  // the default: 5 mm (and 0.25°)
 
   ScenarioBranch far = with_walls(0.5, 0.03);
   EXPECT_EQ(FuseCoincidentLines(far, def.scenario), 0);
