@@ -134,8 +134,9 @@ TEST(ConsistencyTest, DefaultVacuumDrivingWithBumpsStaysInTheBand) {
   std::printf("vacuum, L-room, 20 runs x 300 s: FEJ pose ANEES %.2f\n", runs.pose.mean);
 }
 
-// The best measured estimator configuration (the IR spot, the wheel radii estimated, the
-// counts' quantisation, contact slip of the two wheels correlated 0.96) under the vacuum,
+// The default estimator models since 2026-12-25 (the IR spot, the wheel radii estimated, the
+// counts' quantisation, contact slip of the two wheels correlated 0.96; set here explicitly)
+// under the vacuum,
 // 50 runs × 120 s with oracle association in the two apartments where FEJ with it diverges:
 // FEJ's propagation Jacobian is built from prior positions, which the updates move, and with
 // the wheel radii in the state a run's heading and radii run away together (measured pose
