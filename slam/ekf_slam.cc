@@ -8,9 +8,9 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
-#include <Eigen/SVD>
 
 #include "core/angle.h"
+#include "slam/gauge_projection.h"
 #include "slam/motion_model.h"
 #include "slam/range_noise.h"
 #include "slam/wall_model.h"
@@ -478,12 +478,7 @@ Eigen::MatrixXd EkfSlam::ObservabilityConstrained(const Eigen::MatrixXd& H) cons
     if ((H.col(j).array() != 0.0).any()) support.push_back(j);
   }
   if (support.empty()) return H;
-  const Eigen::MatrixXd Ns = N_(support, Eigen::all);
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ns, Eigen::ComputeThinU);
-  const Eigen::VectorXd& sv = svd.singularValues();
-  int rank = 0;
-  while (rank < sv.size() && sv(rank) > 1e-9 * std::max(1.0, sv(0))) ++rank;
-  const Eigen::MatrixXd U = svd.matrixU().leftCols(rank);
+  const Eigen::MatrixXd U = OrthonormalGaugeBasis(Eigen::MatrixXd(N_(support, Eigen::all)));
   Eigen::MatrixXd out = H;
   Eigen::MatrixXd Hs = H(Eigen::all, support);
   Hs -= (Hs * U) * U.transpose();
